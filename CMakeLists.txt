@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(drt LANGUAGES CXX)
+
+# The one build: host C++20, GLSL compute kernels compiled to SPIR-V and embedded in the binary.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# The binary lands at build/drt (DESIGN.md).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(GTest REQUIRED)
+find_program(GLSLANG glslangValidator REQUIRED)
+
+set(DRT_WARNINGS -Wall -Wextra -Werror)
+
+# drt_compile_shader(<out-var> <file.comp>): SPIR-V as a C header (array <name>_spv), with the
+# #include dependencies tracked through glslang's depfile. glslang warnings are errors too.
+function(drt_compile_shader out src)
+  get_filename_component(name ${src} NAME_WE)
+  set(header ${CMAKE_BINARY_DIR}/spirv/${name}_spv.h)
+  set(dep ${CMAKE_BINARY_DIR}/spirv/${name}.d)
+  add_custom_command(
+    OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/spirv
+    COMMAND ${GLSLANG} --target-env vulkan1.1 --quiet -Werror
+            -I${CMAKE_SOURCE_DIR}/shaders --vn ${name}_spv --depfile ${dep} -o ${header} ${src}
+    MAIN_DEPENDENCY ${src}
+    DEPFILE ${dep}
+    COMMENT "GLSL ${name}.comp"
+    VERBATIM)
+  set(${out} ${${out}} ${header} PARENT_SCOPE)
+endfunction()
+
+set(DRT_SPIRV)
+drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/render.comp)
+add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
+
+add_library(drt_core STATIC
+  host/options.cpp
+  host/vk/context.cpp
+  host/vk/buffer.cpp
+  host/vk/pipeline.cpp
+  host/scene/animation.cpp
+  host/scene/gltf.cpp
+  host/bvh.cpp
+  host/render.cpp
+  host/image_io.cpp
+  host/stats.cpp)
+add_dependencies(drt_core drt_shaders)
+target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
+                           ${CMAKE_BINARY_DIR}/spirv)
+target_compile_options(drt_core PRIVATE ${DRT_WARNINGS})
+target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
+target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm TinyGLTF::TinyGLTF
+                      nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw)
+
+add_executable(drt host/main.cpp)
+target_compile_options(drt PRIVATE ${DRT_WARNINGS})
+target_link_libraries(drt PRIVATE drt_core)
+
+enable_testing()
+add_subdirectory(tests)

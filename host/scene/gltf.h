@@ -1,0 +1,21 @@
+// gltf.h — loads a glTF 2.0 file (.gltf or .glb) with tinygltf into a drt::Scene, following
+// DESIGN.md's conventions. Throws drt::Error with one clear line for anything it cannot load.
+#pragma once
+
+#include "scene/scene.h"
+
+#include <string>
+
+namespace drt {
+
+struct LoadOptions {
+    // `--camera NAME`: matches a camera node's name first, then a camera's name; an unknown
+    // name is an Error. Empty: the first node with a (perspective) camera in the scene.
+    std::string camera;
+};
+
+// Material index i of the file becomes Scene::materials[i + 1]; [0] is drt's default.
+// The scene is posed by its animations at the chosen camera's shutterOpen (0 by default).
+Scene load_gltf(const std::string& path, const LoadOptions& options = {});
+
+} // namespace drt

@@ -1,0 +1,93 @@
+// scene.h — what a glTF file says, in drt's own terms: world-space triangles and spheres,
+// materials, emitters, punctual lights, cameras and the background (DESIGN.md, "Scene
+// conventions"). The loader (gltf.cpp) fills it; the renderer flattens it into the buffers of
+// shaders/layout.h. Nothing here knows about Vulkan.
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace drt {
+
+// Every user-facing failure: one clear line, printed by main, exit code non-zero.
+struct Error : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Material {
+    glm::vec3 base_color{0.8f};
+    float metallic = 0.0f;
+    float roughness = 1.0f;
+    float transmission = 0.0f;
+    float ior = 1.5f;
+    glm::vec3 emission{0.0f}; // emissiveFactor x emissiveStrength, W/(m^2 sr)
+    bool double_sided = false;
+    std::string name;
+
+    bool emits() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
+};
+
+struct Triangle {
+    glm::vec3 p[3];         // world space
+    glm::vec3 n[3];         // world-space unit shading normals (the face normal when absent)
+    bool has_normals = false;
+    uint32_t material = 0;  // index into Scene::materials
+    uint32_t node = 0;      // the glTF node that owns it
+};
+
+struct Sphere {
+    glm::vec3 center{0.0f};
+    float radius = 1.0f;
+    uint32_t material = 0;
+    uint32_t node = 0;
+};
+
+enum class PunctualKind { Point, Spot, Directional };
+
+struct PunctualLight {
+    PunctualKind kind = PunctualKind::Point;
+    glm::vec3 position{0.0f};
+    glm::vec3 direction{0.0f, 0.0f, -1.0f}; // unit, the way the light shines (node's -Z)
+    glm::vec3 intensity{1.0f};              // colour x intensity (W/sr, or W/m^2 directional)
+    float inner_cone = 0.0f;                // radians
+    float outer_cone = 0.785398163f;        // radians, glTF default pi/4
+    std::string name;
+};
+
+struct Camera {
+    std::string node_name;
+    std::string camera_name;
+    glm::vec3 position{0.0f};
+    glm::vec3 right{1.0f, 0.0f, 0.0f};   // unit world axes of the camera node
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    glm::vec3 forward{0.0f, 0.0f, -1.0f}; // the view axis, node's -Z
+    float yfov = 0.785398163f;           // radians
+    float aspect = 0.0f;                 // 0 when the glTF gives none
+    float aperture_radius = 0.0f;        // 0: pinhole
+    float focus_distance = 1.0f;         // along the view axis
+    float shutter_open = 0.0f;
+    float shutter_close = 0.0f;
+};
+
+struct Scene {
+    std::vector<Triangle> triangles;
+    std::vector<Sphere> spheres;
+    std::vector<Material> materials; // materials[0] is always drt's default (diffuse grey 0.8)
+    std::vector<PunctualLight> punctual_lights;
+    Camera camera;                   // the one chosen (LoadOptions::camera), or the default
+    bool default_camera = false;     // true: the file had no usable camera; `camera` frames bounds
+    std::vector<std::string> camera_names; // every perspective camera found, "node/camera"
+    uint32_t animation_count = 0;    // glTF animations that move nodes
+    uint32_t animated_nodes = 0;     // nodes moved by them
+    glm::vec3 background{0.0f};
+    std::vector<std::string> warnings; // ignored features etc., shown as one line by the CLI
+
+    // World bounds of all geometry (lo > hi when there is none).
+    glm::vec3 bounds_lo{1e30f};
+    glm::vec3 bounds_hi{-1e30f};
+};
+
+} // namespace drt

@@ -1,0 +1,210 @@
+// layout.h — every struct, binding number and feature bit shared by the C++ host and the
+// GLSL kernels, written once (after nvpro-samples' host_device.h). C++ includes it inside
+// namespace drt::gpu with GLM types; GLSL includes it as is.
+//
+// Rules that keep the two sides identical under std430:
+//  - vec3 is always followed by a 4-byte scalar, so each (vec3, scalar) pair fills 16 bytes;
+//  - every struct's size is a multiple of 16 (static_assert'ed on the host);
+//  - vec4 members sit at 16-byte offsets.
+#ifndef DRT_LAYOUT_H
+#define DRT_LAYOUT_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace drt::gpu {
+using uint = uint32_t;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+#define DRT_CONST inline constexpr
+#else
+#define DRT_CONST const
+#endif
+
+// ---- Descriptor bindings (set 0) -------------------------------------------------------------
+DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
+DRT_CONST uint BINDING_NODES = 1;      // BvhNode[]
+DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[]: BVH leaf order -> primitive id
+DRT_CONST uint BINDING_TRIANGLES = 3;  // Triangle[]
+DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[]
+DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[]
+DRT_CONST uint BINDING_MATERIALS = 6;  // Material[]
+DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[] (emitters sampled by next-event estimation)
+DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[]
+DRT_CONST uint BINDING_ACCUM = 9;      // vec4[2 * pixels]: (sum rgb, count), (Kahan compensation)
+DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
+DRT_CONST uint BINDING_COUNT = 11;
+
+// ---- Features: bits of the FEATURES specialization constant -----------------------------------
+// A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
+// shader code behind a clear bit is removed when the pipeline is created.
+DRT_CONST uint FEATURE_SPHERES = 1u << 0;
+DRT_CONST uint FEATURE_AREA_LIGHTS = 1u << 1;
+DRT_CONST uint FEATURE_PUNCTUAL_LIGHTS = 1u << 2;
+DRT_CONST uint FEATURE_METAL = 1u << 3;
+DRT_CONST uint FEATURE_GLASS = 1u << 4;
+DRT_CONST uint FEATURE_THIN_LENS = 1u << 5;
+DRT_CONST uint FEATURE_MOTION = 1u << 6;
+DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
+
+// Specialization constant ids.
+DRT_CONST uint SPEC_FEATURES = 0;
+DRT_CONST uint SPEC_SAMPLER = 1;
+
+// Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
+DRT_CONST uint SAMPLER_RANDOM = 0;
+DRT_CONST uint SAMPLER_REGULAR = 1;
+DRT_CONST uint SAMPLER_JITTERED = 2;
+DRT_CONST uint SAMPLER_SOBOL = 3;
+DRT_CONST uint SAMPLER_ADAPTIVE = 4;
+
+// Kernel workgroup size (both render kernels). 8x8 keeps neighbouring rays coherent.
+DRT_CONST uint WORKGROUP_SIZE_X = 8;
+DRT_CONST uint WORKGROUP_SIZE_Y = 8;
+
+// Stack of the BVH traversal: the host refuses a tree deeper than this.
+DRT_CONST uint BVH_STACK_SIZE = 64;
+
+// Sentinel for "no light" / "no node".
+DRT_CONST uint NONE = 0xffffffffu;
+
+// Ray counters in the STATS buffer.
+DRT_CONST uint STAT_PRIMARY_RAYS = 0;
+DRT_CONST uint STAT_TOTAL_RAYS = 1;
+DRT_CONST uint STAT_COUNT = 2;
+
+// ---- Geometry ---------------------------------------------------------------------------------
+
+// A BVH node, 32 bytes (tinybvh's "wald32" layout). Inner node: count == 0 and its children are
+// nodes left_first and left_first + 1, stored next to each other so one index finds both.
+// Leaf: count > 0 primitives starting at prim_index[left_first].
+struct BvhNode {
+    vec3 lo;
+    uint left_first;
+    vec3 hi;
+    uint count;
+};
+
+// A world-space triangle. The watertight test (Woop et al. 2013) needs the vertices themselves.
+struct Triangle {
+    vec3 p0;
+    uint material;
+    vec3 p1;
+    uint light; // index into AreaLight[], NONE when the material does not emit
+    vec3 p2;
+    uint pad0;
+};
+
+// Per-vertex shading normals of a triangle (w unused). Used only with FEATURE_SHADING_NORMALS.
+struct TriangleNormals {
+    vec4 n0;
+    vec4 n1;
+    vec4 n2;
+};
+
+struct Sphere {
+    vec3 center;
+    float radius;
+    uint material;
+    uint light; // index into AreaLight[], NONE when the material does not emit
+    uint pad0;
+    uint pad1;
+};
+
+// Material flags.
+DRT_CONST uint MATERIAL_DOUBLE_SIDED = 1u << 0;
+
+struct Material {
+    vec4 base_color; // rgb linear albedo
+    vec4 emission;   // rgb emitted radiance (emissiveFactor x emissiveStrength)
+    float metallic;
+    float roughness;
+    float transmission;
+    float ior;
+    uint flags;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// ---- Lights -----------------------------------------------------------------------------------
+
+DRT_CONST uint LIGHT_TRIANGLE = 0;
+DRT_CONST uint LIGHT_SPHERE = 1;
+
+// An emitter sampled by next-event estimation. Lights are picked in proportion to power:
+// cdf is the running sum of the pick probabilities, up to and including this light.
+struct AreaLight {
+    uint kind; // LIGHT_TRIANGLE or LIGHT_SPHERE
+    uint prim; // index into Triangle[] or Sphere[]
+    float pick_probability;
+    float cdf;
+};
+
+DRT_CONST uint PUNCTUAL_POINT = 0;
+DRT_CONST uint PUNCTUAL_SPOT = 1;
+DRT_CONST uint PUNCTUAL_DIRECTIONAL = 2;
+
+// KHR_lights_punctual, taken radiometrically: intensity is W/sr (point, spot) or W/m^2
+// (directional). direction is the way the light shines (the node's -Z).
+struct PunctualLight {
+    vec3 position;
+    uint kind;
+    vec3 direction;
+    float cos_outer;
+    vec3 intensity; // colour x intensity
+    float cos_inner;
+};
+
+// ---- Per-render constants ---------------------------------------------------------------------
+
+struct SceneGlobals {
+    vec4 camera_position; // xyz, w unused
+    vec4 camera_right;    // unit world vectors of the camera frame
+    vec4 camera_up;
+    vec4 camera_forward; // the view axis (the camera node's -Z)
+    vec4 background;     // rgb radiance of rays that leave the scene
+    float tan_half_fov_y;
+    float aspect; // width / height of the image
+    float aperture_radius;
+    float focus_distance;
+    float shutter_open;
+    float shutter_close;
+    uint width;
+    uint height;
+    uint num_triangles;
+    uint num_spheres;
+    uint num_lights;
+    uint num_punctual;
+    uint max_bounces;
+    uint strata;        // samples per stratification epoch (the requested spp)
+    uint strata_x;      // strata = strata_x * strata_y
+    uint strata_y;
+    uint seed;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// Push constants of a dispatch: which tile and which sample indices it adds.
+struct DispatchParams {
+    uint tile_x;
+    uint tile_y;
+    uint sample_start;
+    uint sample_count;
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(BvhNode) == 32);
+static_assert(sizeof(Triangle) == 48);
+static_assert(sizeof(TriangleNormals) == 48);
+static_assert(sizeof(Sphere) == 32);
+static_assert(sizeof(Material) == 64);
+static_assert(sizeof(AreaLight) == 16);
+static_assert(sizeof(PunctualLight) == 48);
+static_assert(sizeof(SceneGlobals) % 16 == 0);
+static_assert(sizeof(DispatchParams) == 16);
+} // namespace drt::gpu
+#endif
+
+#endif // DRT_LAYOUT_H

@@ -1,0 +1,29 @@
+# Tests: GoogleTest through CTest. Host unit tests, shader unit tests (test kernels that include
+# the renderer's own GLSL, run on the Vulkan device), image tests and CLI tests.
+include(GoogleTest)
+
+set(DRT_TEST_SPIRV)
+file(GLOB DRT_TEST_KERNELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
+foreach(kernel ${DRT_TEST_KERNELS})
+  drt_compile_shader(DRT_TEST_SPIRV ${kernel})
+endforeach()
+add_custom_target(drt_test_shaders DEPENDS ${DRT_TEST_SPIRV})
+
+file(GLOB DRT_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/images/*.cpp)
+add_executable(drt_tests ${DRT_TEST_SOURCES})
+add_dependencies(drt_tests drt_test_shaders drt)
+target_compile_options(drt_tests PRIVATE ${DRT_WARNINGS})
+target_include_directories(drt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(drt_tests PRIVATE
+  DRT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  DRT_SCENES="${CMAKE_SOURCE_DIR}/scenes"
+  DRT_BINARY="$<TARGET_FILE:drt>")
+target_link_libraries(drt_tests PRIVATE drt_core GTest::gtest GTest::gtest_main)
+
+# Validation layers on in every test that touches Vulkan: a message fails the test.
+gtest_discover_tests(drt_tests
+  PROPERTIES ENVIRONMENT "DRT_VALIDATION=1"
+  DISCOVERY_TIMEOUT 60)
