@@ -55,12 +55,23 @@ struct Bvh {
     double build_seconds = 0.0;
 };
 
-// Builds over the primitives' bounds (position i = primitive id i). Empty input gives one empty
-// leaf. Degenerate boxes (points, flat boxes) are fine.
+// Builds over the primitives' bounds (position i = primitive id i). Degenerate boxes (points,
+// flat boxes, many identical boxes) are fine; NaN-free input is assumed (the loader rejects NaN).
+//  - Empty input gives one root node with an empty box (lo = +1e30, hi = -1e30), count 0 and
+//    left_first 0, and an empty prim_index; depth 1, sah_cost 0. Formally that is an inner node,
+//    so traversal must test the root box before reading children: no ray enters an empty box.
+//  - Leaves: SAH (Wald 2007) makes a leaf only when count <= max_leaf and the leaf is no costlier
+//    than the best split; Median, when count <= max_leaf. max_leaf is clamped to [1, 64], so no
+//    leaf ever holds more than min(max(max_leaf, 1), 64) primitives. When no split plane exists
+//    (every centroid equal) a larger node is split in half by index range.
+//  - Depth never exceeds gpu::BVH_STACK_SIZE: SAH is used at a node of n primitives at depth d
+//    only while d + 1 + ceil(log2 n) <= BVH_STACK_SIZE, below that by object-median splits.
+//  - bins is clamped to [2, 64]. build_seconds covers the build, not the sah_cost() call.
 Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options = {});
 
 // SAH cost of a built tree: sum over inner nodes of C_trav * A(node) / A(root) plus sum over
-// leaves of C_isect * count * A(leaf) / A(root).
+// leaves of C_isect * count * A(leaf) / A(root). 0 for the empty tree; when the root has zero
+// area (points or boxes on one line) every node counts with A(node) / A(root) = 1.
 float sah_cost(const Bvh& bvh, const BvhOptions& options = {});
 
 } // namespace drt

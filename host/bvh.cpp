@@ -1,0 +1,254 @@
+// bvh.cpp — BVH construction: binned SAH over primitive centroids (Wald 2007, "On fast
+// construction of SAH-based bounding volume hierarchies"), an object-median baseline, a depth
+// guard that keeps every tree within the GPU traversal stack, and the SAH cost of a built tree.
+// Nodes are written depth-first into the 32-byte layout of shaders/layout.h.
+#include "bvh.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <chrono>
+#include <cmath>
+
+namespace drt {
+namespace {
+
+// Upper bound on options.bins. The bins live on the stack; Wald reports 8-16 bins within a few
+// percent of a full SAH sweep, so more than 64 only costs time.
+constexpr int kMaxBins = 64;
+// Upper bound on options.max_leaf, and so on any leaf (see build_bvh in bvh.h): the GPU tests a
+// leaf's primitives one after another, and more than this per leaf is never worth it.
+constexpr int kMaxLeafLimit = 64;
+// Wald's k1 = bins * (1 - eps) / extent: the eps keeps the largest centroid inside the last bin
+// despite rounding (the bin index is clamped as well, so this only has to be small).
+constexpr float kBinEpsilon = 1e-5f;
+// Deepest tree the GPU can traverse: its stack holds one node per level.
+constexpr uint32_t kMaxDepth = gpu::BVH_STACK_SIZE;
+
+// A primitive during the build: its box and input position, 32 bytes. The build partitions an
+// array of these in place, so each node's primitives are contiguous in memory, which is far
+// faster than chasing prim_index into the input in a random order.
+struct Ref {
+    glm::vec3 lo;
+    uint32_t id;
+    glm::vec3 hi;
+    uint32_t pad;
+};
+static_assert(sizeof(Ref) == 32);
+
+glm::vec3 centre(const Ref& r) { return 0.5f * (r.lo + r.hi); }
+
+// Bin of centroid coordinate c; both the binning and the partition call this, so they agree.
+int bin_index(float c, float cmin, float k, int bins) {
+    return std::min(static_cast<int>((c - cmin) * k), bins - 1);
+}
+
+// ceil(log2(n)) for n >= 1: the most levels below a node of n primitives that median splits need.
+uint32_t ceil_log2(uint32_t n) { return static_cast<uint32_t>(std::bit_width(n - 1)); }
+
+struct Bin {
+    Aabb box;
+    uint32_t count = 0;
+};
+
+struct SahSplit {
+    bool valid = false;
+    int axis = 0;
+    int bin = 0;        // primitives in bins < bin go left
+    float cost = 0.0f;  // A_L * N_L + A_R * N_R (not yet divided by A_parent)
+};
+
+// Bins the centroids of refs[0, count) on every axis of the centroid bounds and sweeps for the
+// cheapest split plane between bins. Axes with a zero (or unusable) centroid extent are skipped;
+// no valid split means every centroid coincides.
+SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int bins,
+                        float k[3]) {
+    std::array<std::array<Bin, kMaxBins>, 3> bin{};
+    for (int a = 0; a < 3; ++a) {
+        float extent = cbox.hi[a] - cbox.lo[a];
+        k[a] = extent > 0.0f ? static_cast<float>(bins) * (1.0f - kBinEpsilon) / extent : 0.0f;
+        if (!std::isfinite(k[a])) k[a] = 0.0f; // a denormal extent: treat the axis as flat
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+        const Ref& r = refs[i];
+        glm::vec3 c = centre(r);
+        for (int a = 0; a < 3; ++a) {
+            Bin& b = bin[a][bin_index(c[a], cbox.lo[a], k[a], bins)];
+            b.box.lo = glm::min(b.box.lo, r.lo);
+            b.box.hi = glm::max(b.box.hi, r.hi);
+            b.count++;
+        }
+    }
+
+    SahSplit best;
+    for (int a = 0; a < 3; ++a) {
+        if (k[a] == 0.0f) continue;
+        // Left sweep: area and count of bins [0, i], for the plane after bin i.
+        std::array<float, kMaxBins> left_area;
+        std::array<uint32_t, kMaxBins> left_count;
+        Aabb acc;
+        uint32_t n = 0;
+        for (int i = 0; i < bins - 1; ++i) {
+            acc.grow(bin[a][i].box);
+            n += bin[a][i].count;
+            left_area[i] = acc.area();
+            left_count[i] = n;
+        }
+        // Right sweep, pricing each plane as it goes.
+        acc = Aabb{};
+        n = 0;
+        for (int i = bins - 1; i > 0; --i) {
+            acc.grow(bin[a][i].box);
+            n += bin[a][i].count;
+            if (n == 0 || left_count[i - 1] == 0) continue;
+            float cost = left_area[i - 1] * static_cast<float>(left_count[i - 1]) +
+                         acc.area() * static_cast<float>(n);
+            if (!best.valid || cost < best.cost) best = {true, a, i, cost};
+        }
+    }
+    return best;
+}
+
+// Object median on the widest centroid axis; with all centroids equal, half the index range.
+// Returns how many go left: count / 2, so both sides are non-empty for count >= 2.
+uint32_t median_split(Ref* refs, uint32_t count, const Aabb& cbox) {
+    glm::vec3 e = cbox.hi - cbox.lo;
+    int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    uint32_t mid = count / 2;
+    if (e[axis] > 0.0f) {
+        std::nth_element(refs, refs + mid, refs + count, [axis](const Ref& a, const Ref& b) {
+            return centre(a)[axis] < centre(b)[axis];
+        });
+    }
+    return mid;
+}
+
+struct Task {
+    uint32_t node;
+    uint32_t first;
+    uint32_t count;
+    uint32_t depth; // root is 1
+};
+
+} // namespace
+
+Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
+    auto start = std::chrono::steady_clock::now();
+    Bvh bvh;
+    const auto n = static_cast<uint32_t>(prims.size());
+    if (n == 0) {
+        // The empty-input convention documented in bvh.h: an empty box that no ray enters.
+        Aabb none;
+        bvh.nodes.push_back({none.lo, 0, none.hi, 0});
+        bvh.depth = 1;
+        bvh.build_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        bvh.sah_cost = sah_cost(bvh, options);
+        return bvh;
+    }
+
+    const int bins = std::clamp(options.bins, 2, kMaxBins);
+    const auto max_leaf = static_cast<uint32_t>(std::clamp(options.max_leaf, 1, kMaxLeafLimit));
+    const bool use_sah = options.split == BvhSplit::Sah;
+
+    std::vector<Ref> refs(n);
+    for (uint32_t i = 0; i < n; ++i) refs[i] = {prims[i].lo, i, prims[i].hi, 0};
+
+    // A binary tree with at most n leaves has at most 2n - 1 nodes; trimmed at the end.
+    bvh.nodes.resize(2 * static_cast<size_t>(n) - 1);
+    uint32_t used = 1;
+
+    // Depth-first with an explicit stack; it never holds more than one pending sibling per level.
+    std::vector<Task> stack;
+    stack.reserve(2 * kMaxDepth);
+    stack.push_back({0, 0, n, 1});
+    while (!stack.empty()) {
+        Task t = stack.back();
+        stack.pop_back();
+        Ref* r = refs.data() + t.first;
+
+        Aabb box, cbox;
+        for (uint32_t i = 0; i < t.count; ++i) {
+            box.lo = glm::min(box.lo, r[i].lo);
+            box.hi = glm::max(box.hi, r[i].hi);
+            cbox.grow(centre(r[i]));
+        }
+        gpu::BvhNode& node = bvh.nodes[t.node];
+        node.lo = box.lo;
+        node.hi = box.hi;
+        bvh.depth = std::max(bvh.depth, t.depth);
+
+        // Depth guard. Invariant: depth + ceil_log2(count) <= kMaxDepth at every node, which holds
+        // at the root (n < 2^32) and bounds the leaves' depth. A median split keeps it (halving
+        // count takes one off ceil_log2); an SAH split may shed as little as one primitive, so it
+        // is allowed only while a child one level down still satisfies the invariant.
+        const bool sah_here = use_sah && t.depth + 1 + ceil_log2(t.count) <= kMaxDepth;
+
+        uint32_t left = 0;
+        bool leaf = false;
+        if (sah_here) {
+            float k[3];
+            SahSplit s = find_sah_split(r, t.count, cbox, bins, k);
+            // Compare leaf and split costs both multiplied by A_parent: no division, and a node of
+            // zero area (points on a line) gives a tie that prefers the leaf.
+            float area = box.area();
+            float split_cost =
+                options.traversal_cost * area + options.intersection_cost * s.cost;
+            float leaf_cost = options.intersection_cost * static_cast<float>(t.count) * area;
+            leaf = t.count <= max_leaf && (!s.valid || leaf_cost <= split_cost);
+            if (!leaf && s.valid) {
+                const int axis = s.axis;
+                const float cmin = cbox.lo[axis];
+                const float ka = k[axis];
+                Ref* mid = std::partition(r, r + t.count, [&](const Ref& x) {
+                    return bin_index(centre(x)[axis], cmin, ka, bins) < s.bin;
+                });
+                left = static_cast<uint32_t>(mid - r);
+            }
+        } else {
+            leaf = t.count <= max_leaf;
+        }
+
+        if (leaf) {
+            node.left_first = t.first;
+            node.count = t.count;
+            continue;
+        }
+        // Median when SAH is off or too deep, when every centroid coincides (SAH found no plane;
+        // this halves the index range), or should the partition disagree with the bins.
+        if (left == 0 || left == t.count) left = median_split(r, t.count, cbox);
+
+        node.left_first = used;
+        node.count = 0;
+        stack.push_back({used + 1, t.first + left, t.count - left, t.depth + 1});
+        stack.push_back({used, t.first, left, t.depth + 1});
+        used += 2;
+    }
+
+    bvh.nodes.resize(used);
+    bvh.prim_index.resize(n);
+    for (uint32_t i = 0; i < n; ++i) bvh.prim_index[i] = refs[i].id;
+    bvh.build_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    bvh.sah_cost = sah_cost(bvh, options);
+    return bvh;
+}
+
+float sah_cost(const Bvh& bvh, const BvhOptions& options) {
+    if (bvh.nodes.empty()) return 0.0f;
+    const gpu::BvhNode& root = bvh.nodes[0];
+    const float root_area = Aabb{root.lo, root.hi}.area();
+    if (Aabb{root.lo, root.hi}.empty()) return 0.0f; // the empty tree: no ray enters it
+    // Sum in double: a million-node sum in float loses the small terms.
+    double cost = 0.0;
+    for (const gpu::BvhNode& node : bvh.nodes) {
+        // A root of zero area (points, or boxes on one line): every ray that hits the root hits
+        // every node, so each node counts with probability 1 instead of an undefined 0/0.
+        double p = root_area > 0.0f ? Aabb{node.lo, node.hi}.area() / root_area : 1.0;
+        cost += node.count == 0 ? options.traversal_cost * p
+                                : options.intersection_cost * node.count * p;
+    }
+    return static_cast<float>(cost);
+}
+
+} // namespace drt
