@@ -1,0 +1,59 @@
+// animation.h — a glTF node hierarchy with its rest transforms and animation channels, free of
+// tinygltf, and the functions that pose it at a time t: channel sampling (LINEAR with quaternion
+// slerp, STEP) and every node's world matrix. The loader builds a Rig from the file; motion blur
+// poses the same Rig at each ray's time.
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <vector>
+
+namespace drt {
+
+// A node's local transform as the file gives it: a matrix, or translation-rotation-scale.
+struct NodeRest {
+    bool has_matrix = false;
+    glm::mat4 matrix{1.0f};
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f}; // unit, (w, x, y, z)
+    glm::vec3 scale{1.0f};
+};
+
+enum class ChannelPath { Translation, Rotation, Scale };
+
+// CubicSpline channels hold only their keyframe values (the tangents dropped) and are sampled
+// like Linear ones: drt approximates them (the loader warns).
+enum class Interpolation { Linear, Step, CubicSpline };
+
+struct Channel {
+    uint32_t node = 0;
+    ChannelPath path = ChannelPath::Translation;
+    Interpolation interpolation = Interpolation::Linear;
+    std::vector<float> times;      // key times in seconds, non-decreasing, at least one
+    std::vector<glm::vec4> values; // one per key: xyz for translation/scale, quaternion xyzw
+};
+
+struct Rig {
+    std::vector<NodeRest> rest;    // one per glTF node
+    std::vector<int32_t> parent;   // -1 for a root; the hierarchy must be a forest (no loops)
+    std::vector<Channel> channels; // node channels only (the loader drops morph weights)
+};
+
+// The channel's value at time t, t clamped to the channel's key range.
+glm::vec4 sample_channel(const Channel& channel, float t);
+
+// Spherical linear interpolation along the shorter arc; the result is unit length.
+glm::quat slerp_shortest(glm::quat a, glm::quat b, float u);
+
+// Local matrix T * R * S (or the rest matrix) of every node at time t.
+std::vector<glm::mat4> pose_local(const Rig& rig, float t);
+
+// World matrix of every node at time t: parent's world matrix times the node's local matrix.
+// Throws drt::Error if the parent links contain a loop.
+std::vector<glm::mat4> pose_nodes(const Rig& rig, float t);
+
+// Key time range [lo, hi] over all channels; lo > hi when there are none.
+glm::vec2 animation_time_range(const Rig& rig);
+
+} // namespace drt
