@@ -38,6 +38,23 @@ static_assert(sizeof(Ref) == 32);
 
 glm::vec3 centre(const Ref& r) { return 0.5f * (r.lo + r.hi); }
 
+// A node's box and its primitives' centroid box, gathered together in one pass.
+struct Bounds {
+    Aabb box;
+    Aabb cbox;
+    [[gnu::always_inline]] void add(const Ref& r) {
+        box.lo = glm::min(box.lo, r.lo);
+        box.hi = glm::max(box.hi, r.hi);
+        cbox.grow(centre(r));
+    }
+};
+
+Bounds bounds_of(const Ref* refs, uint32_t count) {
+    Bounds b;
+    for (uint32_t i = 0; i < count; ++i) b.add(refs[i]);
+    return b;
+}
+
 // Bin of centroid coordinate c; both the binning and the partition call this, so they agree.
 int bin_index(float c, float cmin, float k, int bins) {
     return std::min(static_cast<int>((c - cmin) * k), bins - 1);
@@ -46,9 +63,12 @@ int bin_index(float c, float cmin, float k, int bins) {
 // ceil(log2(n)) for n >= 1: the most levels below a node of n primitives that median splits need.
 uint32_t ceil_log2(uint32_t n) { return static_cast<uint32_t>(std::bit_width(n - 1)); }
 
+// Deliberately without member initialisers (unlike Aabb), so a node's bins start as raw stack
+// space: constructing all 3 x 64 empty bins per node cost more than binning most nodes.
 struct Bin {
-    Aabb box;
-    uint32_t count = 0;
+    glm::vec3 lo;
+    glm::vec3 hi;
+    uint32_t count;
 };
 
 struct SahSplit {
@@ -63,7 +83,10 @@ struct SahSplit {
 // no valid split means every centroid coincides.
 SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int bins,
                         float k[3]) {
-    std::array<std::array<Bin, kMaxBins>, 3> bin{};
+    // Only the bins in use are cleared.
+    const Bin empty{glm::vec3(1e30f), glm::vec3(-1e30f), 0};
+    std::array<std::array<Bin, kMaxBins>, 3> bin;
+    for (auto& axis : bin) std::fill_n(axis.begin(), bins, empty);
     for (int a = 0; a < 3; ++a) {
         float extent = cbox.hi[a] - cbox.lo[a];
         k[a] = extent > 0.0f ? static_cast<float>(bins) * (1.0f - kBinEpsilon) / extent : 0.0f;
@@ -74,8 +97,8 @@ SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int b
         glm::vec3 c = centre(r);
         for (int a = 0; a < 3; ++a) {
             Bin& b = bin[a][bin_index(c[a], cbox.lo[a], k[a], bins)];
-            b.box.lo = glm::min(b.box.lo, r.lo);
-            b.box.hi = glm::max(b.box.hi, r.hi);
+            b.lo = glm::min(b.lo, r.lo);
+            b.hi = glm::max(b.hi, r.hi);
             b.count++;
         }
     }
@@ -89,7 +112,7 @@ SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int b
         Aabb acc;
         uint32_t n = 0;
         for (int i = 0; i < bins - 1; ++i) {
-            acc.grow(bin[a][i].box);
+            if (bin[a][i].count > 0) acc.grow(Aabb{bin[a][i].lo, bin[a][i].hi});
             n += bin[a][i].count;
             left_area[i] = acc.area();
             left_count[i] = n;
@@ -98,7 +121,7 @@ SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int b
         acc = Aabb{};
         n = 0;
         for (int i = bins - 1; i > 0; --i) {
-            acc.grow(bin[a][i].box);
+            if (bin[a][i].count > 0) acc.grow(Aabb{bin[a][i].lo, bin[a][i].hi});
             n += bin[a][i].count;
             if (n == 0 || left_count[i - 1] == 0) continue;
             float cost = left_area[i - 1] * static_cast<float>(left_count[i - 1]) +
@@ -128,6 +151,7 @@ struct Task {
     uint32_t first;
     uint32_t count;
     uint32_t depth; // root is 1
+    Bounds bounds;  // of refs[first, first + count), found while the parent partitioned them
 };
 
 } // namespace
@@ -161,18 +185,13 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
     // Depth-first with an explicit stack; it never holds more than one pending sibling per level.
     std::vector<Task> stack;
     stack.reserve(2 * kMaxDepth);
-    stack.push_back({0, 0, n, 1});
+    stack.push_back({0, 0, n, 1, bounds_of(refs.data(), n)});
     while (!stack.empty()) {
         Task t = stack.back();
         stack.pop_back();
         Ref* r = refs.data() + t.first;
-
-        Aabb box, cbox;
-        for (uint32_t i = 0; i < t.count; ++i) {
-            box.lo = glm::min(box.lo, r[i].lo);
-            box.hi = glm::max(box.hi, r[i].hi);
-            cbox.grow(centre(r[i]));
-        }
+        const Aabb& box = t.bounds.box;
+        const Aabb& cbox = t.bounds.cbox;
         gpu::BvhNode& node = bvh.nodes[t.node];
         node.lo = box.lo;
         node.hi = box.hi;
@@ -186,9 +205,18 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
 
         uint32_t left = 0;
         bool leaf = false;
+        Bounds lb, rb; // the children's
         if (sah_here) {
             float k[3];
-            SahSplit s = find_sah_split(r, t.count, cbox, bins, k);
+            SahSplit s;
+            if (t.count == 2) {
+                // Every plane between two distinct centroids yields the same two children, so
+                // price that split directly; a third of all inner nodes are pairs like this.
+                s.valid = cbox.lo != cbox.hi;
+                s.cost = Aabb{r[0].lo, r[0].hi}.area() + Aabb{r[1].lo, r[1].hi}.area();
+            } else {
+                s = find_sah_split(r, t.count, cbox, bins, k);
+            }
             // Compare leaf and split costs both multiplied by A_parent: no division, and a node of
             // zero area (points on a line) gives a tie that prefers the leaf.
             float area = box.area();
@@ -196,14 +224,25 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
                 options.traversal_cost * area + options.intersection_cost * s.cost;
             float leaf_cost = options.intersection_cost * static_cast<float>(t.count) * area;
             leaf = t.count <= max_leaf && (!s.valid || leaf_cost <= split_cost);
-            if (!leaf && s.valid) {
+            if (!leaf && s.valid && t.count == 2) {
+                left = 1;
+                lb.add(r[0]);
+                rb.add(r[1]);
+            } else if (!leaf && s.valid) {
                 const int axis = s.axis;
                 const float cmin = cbox.lo[axis];
                 const float ka = k[axis];
-                Ref* mid = std::partition(r, r + t.count, [&](const Ref& x) {
-                    return bin_index(centre(x)[axis], cmin, ka, bins) < s.bin;
-                });
-                left = static_cast<uint32_t>(mid - r);
+                // Partition in place, gathering both children's bounds on the way.
+                uint32_t i = 0, j = t.count;
+                while (i < j) {
+                    if (bin_index(centre(r[i])[axis], cmin, ka, bins) < s.bin) {
+                        lb.add(r[i++]);
+                    } else {
+                        std::swap(r[i], r[--j]);
+                        rb.add(r[j]);
+                    }
+                }
+                left = i;
             }
         } else {
             leaf = t.count <= max_leaf;
@@ -216,12 +255,16 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
         }
         // Median when SAH is off or too deep, when every centroid coincides (SAH found no plane;
         // this halves the index range), or should the partition disagree with the bins.
-        if (left == 0 || left == t.count) left = median_split(r, t.count, cbox);
+        if (left == 0 || left == t.count) {
+            left = median_split(r, t.count, cbox);
+            lb = bounds_of(r, left);
+            rb = bounds_of(r + left, t.count - left);
+        }
 
         node.left_first = used;
         node.count = 0;
-        stack.push_back({used + 1, t.first + left, t.count - left, t.depth + 1});
-        stack.push_back({used, t.first, left, t.depth + 1});
+        stack.push_back({used + 1, t.first + left, t.count - left, t.depth + 1, rb});
+        stack.push_back({used, t.first, left, t.depth + 1, lb});
         used += 2;
     }
 
