@@ -22,10 +22,12 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(GTest REQUIRED)
 find_program(GLSLANG glslangValidator REQUIRED)
 
-set(DRT_WARNINGS -Wall -Wextra -Werror)
+# Vulkan create-infos are written {VK_STRUCTURE_TYPE_...}: the rest zero-initialised on purpose.
+set(DRT_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
 
 # drt_compile_shader(<out-var> <file.comp>): SPIR-V as a C header (array <name>_spv), with the
-# #include dependencies tracked through glslang's depfile. glslang warnings are errors too.
+# #include dependencies tracked through glslang's depfile. glslang warnings fail the build too
+# (cmake/glslang_strict.sh).
 function(drt_compile_shader out src)
   get_filename_component(name ${src} NAME_WE)
   set(header ${CMAKE_BINARY_DIR}/spirv/${name}_spv.h)
@@ -33,7 +35,7 @@ function(drt_compile_shader out src)
   add_custom_command(
     OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/spirv
-    COMMAND ${GLSLANG} --target-env vulkan1.1 --quiet -Werror
+    COMMAND ${CMAKE_SOURCE_DIR}/cmake/glslang_strict.sh ${GLSLANG} --target-env vulkan1.1
             -I${CMAKE_SOURCE_DIR}/shaders --vn ${name}_spv --depfile ${dep} -o ${header} ${src}
     MAIN_DEPENDENCY ${src}
     DEPFILE ${dep}
@@ -56,7 +58,8 @@ add_library(drt_core STATIC
   host/bvh.cpp
   host/render.cpp
   host/image_io.cpp
-  host/stats.cpp)
+  host/stats.cpp
+  host/cli.cpp)
 add_dependencies(drt_core drt_shaders)
 target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_BINARY_DIR}/spirv)

@@ -1,0 +1,159 @@
+// cli.cpp — what each command does, from options to files: load, flatten, render, write.
+#include "cli.h"
+
+#include "image_io.h"
+#include "render.h"
+#include "scene/gltf.h"
+#include "stats.h"
+#include "vk/context.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace drt {
+
+static void print_warnings(const Scene& scene) {
+    if (scene.warnings.empty()) return;
+    std::string line;
+    for (const auto& w : scene.warnings) {
+        if (!line.empty()) line += "; ";
+        line += w;
+    }
+    std::fprintf(stderr, "drt: warning: %s\n", line.c_str());
+}
+
+static void check_writable(const std::string& path) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::path(path).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir))
+        throw Error("cannot write " + path + ": no directory " + dir.string());
+}
+
+int run_render(const Options& o) {
+    auto t0 = std::chrono::steady_clock::now();
+    check_writable(o.out);
+    if (!o.png.empty()) check_writable(o.png);
+    if (!o.stats.empty()) check_writable(o.stats);
+    Scene scene = load_gltf(o.scene, LoadOptions{o.camera});
+    print_warnings(scene);
+
+    RenderSettings settings;
+    resolve_size(o, scene.camera.aspect, settings.width, settings.height);
+    settings.spp = o.spp;
+    settings.sampler = o.sampler;
+    settings.max_bounces = o.max_bounces;
+    settings.seed = o.seed;
+
+    vk::Context ctx(vk::ContextOptions{o.device, o.validate, {}, {}});
+    FlatScene flat = flatten(scene);
+    if (flat.bvh.depth > gpu::BVH_STACK_SIZE)
+        throw Error("BVH too deep for the traversal stack");
+    Renderer renderer(ctx, flat, make_globals(scene, flat, settings), o.sampler);
+
+    // Progress on stderr, once the render has run a second.
+    bool shown = false;
+    renderer.render(o.spp, [&](const Progress& p) {
+        if (p.seconds < 1.0 && !shown) return;
+        shown = true;
+        double rate = p.samples_done / p.seconds;
+        double eta = (p.samples_total - p.samples_done) / std::max(rate, 1e-9);
+        std::fprintf(stderr, "\rdrt: %u/%u spp  %.2f spp/s  ETA %.0f s   ", p.samples_done,
+                     p.samples_total, rate, eta);
+    });
+    if (shown) std::fprintf(stderr, "\n");
+
+    Image image{settings.width, settings.height, renderer.image()};
+    write_exr(o.out, image);
+    if (!o.png.empty()) write_png(o.png, image, o.exposure);
+    if (!o.stats.empty()) {
+        RenderStats s;
+        s.width = settings.width;
+        s.height = settings.height;
+        s.spp = renderer.samples_done();
+        s.sampler = sampler_name(o.sampler);
+        s.seconds_render = renderer.device_seconds();
+        s.seconds_total =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        s.primary_rays = renderer.primary_rays();
+        s.rays_total = renderer.total_rays();
+        s.device = ctx.device_name();
+        write_stats(o.stats, s);
+    }
+    return 0;
+}
+
+static std::string feature_list(uint32_t f) {
+    const char* names[] = {"spheres", "area-lights", "punctual-lights", "metal",
+                           "glass",   "thin-lens",   "motion",          "shading-normals"};
+    std::string s;
+    for (int i = 0; i < 8; ++i)
+        if (f & (1u << i)) {
+            if (!s.empty()) s += ' ';
+            s += names[i];
+        }
+    return s.empty() ? "none (diffuse triangles)" : s;
+}
+
+int run_info(const Options& o) {
+    Scene scene = load_gltf(o.scene, LoadOptions{o.camera});
+    print_warnings(scene);
+    FlatScene flat = flatten(scene);
+    const Camera& c = scene.camera;
+    std::printf("scene        %s\n", o.scene.c_str());
+    std::printf("triangles    %zu\n", scene.triangles.size());
+    std::printf("spheres      %zu\n", scene.spheres.size());
+    std::printf("materials    %zu (including drt's default)\n", scene.materials.size());
+    std::printf("area lights  %zu\n", flat.lights.size());
+    std::printf("punctual     %zu\n", scene.punctual_lights.size());
+    std::printf("cameras      %zu", scene.camera_names.size());
+    for (const auto& n : scene.camera_names) std::printf(" [%s]", n.c_str());
+    std::printf("\n");
+    std::printf("camera       %s at (%g, %g, %g) yfov %g rad aspect %g aperture %g focus %g "
+                "shutter [%g, %g]\n",
+                scene.default_camera ? "default (frames the bounds)"
+                                     : (c.node_name + "/" + c.camera_name).c_str(),
+                c.position.x, c.position.y, c.position.z, c.yfov, c.aspect, c.aperture_radius,
+                c.focus_distance, c.shutter_open, c.shutter_close);
+    std::printf("background   (%g, %g, %g)\n", scene.background.x, scene.background.y,
+                scene.background.z);
+    std::printf("animations   %u moving %u nodes\n", scene.animation_count, scene.animated_nodes);
+    std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
+                scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,
+                scene.bounds_hi.z);
+    std::printf("features     %s\n", feature_list(flat.features).c_str());
+    std::printf("bvh          %zu nodes, depth %u, SAH cost %.3f, built in %.3f s\n",
+                flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds);
+    return 0;
+}
+
+int run_cli(int argc, char** argv) {
+    try {
+        Options o = parse_options(argc, argv);
+        if (o.command == "help") {
+            std::printf("%s", usage().c_str());
+            return 0;
+        }
+        int rc = 0;
+        if (o.command == "render") rc = run_render(o);
+        else if (o.command == "info") rc = run_info(o);
+        else throw Error("drt view is not implemented yet; use drt render");
+        if (vk::Context::validation_messages() > 0) {
+            std::fprintf(stderr, "drt: error: %d Vulkan validation message(s)\n",
+                         vk::Context::validation_messages());
+            return 3;
+        }
+        return rc;
+    } catch (const Error& e) {
+        std::fprintf(stderr, "drt: error: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "drt: error: out of memory (scene too large?)\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "drt: error: %s\n", e.what());
+        return 1;
+    }
+}
+
+} // namespace drt

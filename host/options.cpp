@@ -1,0 +1,137 @@
+// options.cpp — argument parsing by hand: a dozen options do not need a framework.
+#include "options.h"
+
+#include "layout.h"
+#include "scene/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+namespace drt {
+
+std::string usage() {
+    return "usage:\n"
+           "  drt render SCENE.gltf --out IMAGE.exr [--spp N] [--width W] [--height H]\n"
+           "             [--sampler random|regular|jittered|adaptive|sobol] [--max-bounces B]\n"
+           "             [--seed S] [--camera NAME] [--stats STATS.json] [--png PREVIEW.png]\n"
+           "             [--exposure EV] [--device SUBSTRING] [--validate]\n"
+           "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
+           "  drt info   SCENE.gltf\n";
+}
+
+const char* sampler_name(uint32_t sampler) {
+    switch (sampler) {
+    case gpu::SAMPLER_RANDOM: return "random";
+    case gpu::SAMPLER_REGULAR: return "regular";
+    case gpu::SAMPLER_JITTERED: return "jittered";
+    case gpu::SAMPLER_SOBOL: return "sobol";
+    case gpu::SAMPLER_ADAPTIVE: return "adaptive";
+    }
+    return "?";
+}
+
+static uint32_t parse_uint(const std::string& option, const std::string& value, uint32_t lo,
+                           uint32_t hi) {
+    char* end = nullptr;
+    errno = 0;
+    unsigned long long v = std::strtoull(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || value[0] == '-' || errno == ERANGE || v < lo || v > hi)
+        throw Error(option + " wants a whole number in [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "], got '" + value + "'");
+    return static_cast<uint32_t>(v);
+}
+
+static float parse_float(const std::string& option, const std::string& value, float lo, float hi) {
+    char* end = nullptr;
+    float v = std::strtof(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+        throw Error(option + " wants a number in [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "], got '" + value + "'");
+    return v;
+}
+
+Options parse_options(int argc, char** argv) {
+    Options o;
+    if (argc < 2) throw Error("no command given\n" + usage());
+    o.command = argv[1];
+    if (o.command == "-h" || o.command == "--help" || o.command == "help") {
+        o.command = "help";
+        return o;
+    }
+    if (o.command != "render" && o.command != "view" && o.command != "info")
+        throw Error("unknown command '" + o.command + "' (render, view or info)");
+    for (int i = 2; i < argc; ++i) {
+        std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw Error(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "--out") o.out = value();
+        else if (a == "--png") o.png = value();
+        else if (a == "--stats") o.stats = value();
+        else if (a == "--camera") o.camera = value();
+        else if (a == "--device") o.device = value();
+        else if (a == "--screenshot") o.screenshot = value();
+        else if (a == "--spp") o.spp = parse_uint(a, value(), 1, MAX_SPP);
+        else if (a == "--width") o.width = parse_uint(a, value(), 1, MAX_IMAGE_SIZE);
+        else if (a == "--height") o.height = parse_uint(a, value(), 1, MAX_IMAGE_SIZE);
+        else if (a == "--max-bounces") o.max_bounces = parse_uint(a, value(), 0, MAX_BOUNCES);
+        else if (a == "--seed") o.seed = parse_uint(a, value(), 0, UINT32_MAX);
+        else if (a == "--frames") o.frames = parse_uint(a, value(), 1, 1u << 20);
+        else if (a == "--exposure") o.exposure = parse_float(a, value(), -32.0f, 32.0f);
+        else if (a == "--validate") o.validate = true;
+        else if (a == "--sampler") {
+            std::string s = value();
+            if (s == "random") o.sampler = gpu::SAMPLER_RANDOM;
+            else if (s == "regular") o.sampler = gpu::SAMPLER_REGULAR;
+            else if (s == "jittered") o.sampler = gpu::SAMPLER_JITTERED;
+            else if (s == "sobol") o.sampler = gpu::SAMPLER_SOBOL;
+            else if (s == "adaptive")
+                throw Error("--sampler adaptive is not implemented yet (random, regular, "
+                            "jittered or sobol)");
+            else
+                throw Error("--sampler wants random, regular, jittered, adaptive or sobol, got '" +
+                            s + "'");
+        } else if (!a.empty() && a[0] == '-') {
+            throw Error("unknown option '" + a + "'");
+        } else if (o.scene.empty()) {
+            o.scene = a;
+        } else {
+            throw Error("unexpected argument '" + a + "' (one scene at a time)");
+        }
+    }
+    if (o.scene.empty()) throw Error("no scene given\n" + usage());
+    if (o.command == "render" && o.out.empty()) throw Error("render needs --out IMAGE.exr");
+    if (o.sampler == gpu::SAMPLER_REGULAR) {
+        uint32_t n = static_cast<uint32_t>(std::lround(std::sqrt(double(o.spp))));
+        if (n * n != o.spp)
+            throw Error("--sampler regular traces an n x n grid: --spp must be a square (1, 4, 9, "
+                        "16, ...), got " + std::to_string(o.spp));
+    }
+    if (o.command == "view" && o.screenshot.empty() != (o.frames == 0) && !o.screenshot.empty())
+        throw Error("--screenshot needs --frames N");
+    return o;
+}
+
+void resolve_size(const Options& o, float aspect, uint32_t& width, uint32_t& height) {
+    auto clamp_side = [](double v) {
+        return static_cast<uint32_t>(std::clamp(std::lround(v), 1l, long(MAX_IMAGE_SIZE)));
+    };
+    if (o.width && o.height) {
+        width = *o.width;
+        height = *o.height;
+    } else if (o.width) {
+        width = *o.width;
+        height = aspect > 0.0f ? clamp_side(width / aspect) : width;
+    } else if (o.height) {
+        height = *o.height;
+        width = aspect > 0.0f ? clamp_side(height * aspect) : height;
+    } else {
+        width = 512;
+        height = aspect > 0.0f ? clamp_side(512.0 / aspect) : 512;
+    }
+}
+
+} // namespace drt

@@ -1,0 +1,43 @@
+// options.h — the command line of DESIGN.md ("Command line"): parsing, defaults and range
+// checks. Every bad value is a drt::Error with one line that names the option.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace drt {
+
+struct Options {
+    std::string command; // render | view | info
+    std::string scene;
+    std::string out;        // --out IMAGE.exr (render)
+    std::string png;        // --png PREVIEW.png
+    std::string stats;      // --stats STATS.json
+    std::string camera;     // --camera NAME
+    std::string device;     // --device SUBSTRING
+    std::string screenshot; // --screenshot SHOT.png (view)
+    uint32_t spp = 64;
+    std::optional<uint32_t> width;
+    std::optional<uint32_t> height;
+    uint32_t sampler = 2; // gpu::SAMPLER_JITTERED
+    uint32_t max_bounces = 8;
+    uint32_t seed = 0;
+    uint32_t frames = 0; // --frames N (view, scripted)
+    float exposure = 0.0f; // --exposure EV for PNG previews and the viewer
+    bool validate = false; // --validate: Vulkan validation layers on
+};
+
+// Limits, with their reasons.
+inline constexpr uint32_t MAX_SPP = 1u << 20;        // sample counts are exact in a float sum
+inline constexpr uint32_t MAX_IMAGE_SIZE = 16384;    // per side; 16384^2 x 32 B of accumulation
+inline constexpr uint32_t MAX_BOUNCES = 1024;
+
+Options parse_options(int argc, char** argv);
+std::string usage();
+const char* sampler_name(uint32_t sampler);
+
+// Image size from the options and the camera's aspect ratio (0 = none): DESIGN.md's rule.
+void resolve_size(const Options& options, float aspect, uint32_t& width, uint32_t& height);
+
+} // namespace drt

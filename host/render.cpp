@@ -1,0 +1,316 @@
+// render.cpp — flattening the scene for the GPU, the light table, and the render loop:
+// a pass adds k samples per pixel as one dispatch per tile, all in one submit; k adapts so a
+// pass takes about PASS_TARGET_SECONDS, bounding the work of every submit (a GPU watchdog
+// never sees a long one) while keeping lavapipe's threads busy.
+#include "render.h"
+
+#include "render_spv.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace drt {
+
+// Tile of one dispatch: 256 x 256 pixels = 1024 workgroups of 8 x 8, enough to fill a GPU's
+// or lavapipe's threads, small enough that a dispatch of a few samples stays short.
+constexpr uint32_t TILE = 256;
+// Wall time a pass aims at: short enough for progress reports and watchdogs.
+constexpr double PASS_TARGET_SECONDS = 0.5;
+
+static float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
+    FlatScene f;
+    const uint32_t nt = static_cast<uint32_t>(scene.triangles.size());
+
+    f.materials.reserve(scene.materials.size());
+    for (const Material& m : scene.materials) {
+        gpu::Material g{};
+        g.base_color = glm::vec4(m.base_color, 1.0f);
+        g.emission = glm::vec4(m.emission, 0.0f);
+        g.metallic = m.metallic;
+        g.roughness = m.roughness;
+        g.transmission = m.transmission;
+        g.ior = m.ior;
+        g.flags = m.double_sided ? gpu::MATERIAL_DOUBLE_SIDED : 0u;
+        f.materials.push_back(g);
+    }
+
+    // Bounds of every primitive, triangles first then spheres: primitive id order.
+    std::vector<Aabb> bounds(nt + scene.spheres.size());
+    for (uint32_t i = 0; i < nt; ++i)
+        for (const auto& p : scene.triangles[i].p) bounds[i].grow(p);
+    for (size_t i = 0; i < scene.spheres.size(); ++i) {
+        const Sphere& s = scene.spheres[i];
+        bounds[nt + i].grow(s.center - glm::vec3(s.radius));
+        bounds[nt + i].grow(s.center + glm::vec3(s.radius));
+    }
+    f.bvh = build_bvh(bounds, bvh_options);
+    f.nodes = std::move(f.bvh.nodes);
+    f.prim_index = std::move(f.bvh.prim_index);
+
+    // Emitters and their power, which decides how often next-event estimation picks them.
+    std::vector<float> power;
+    auto used = [&](uint32_t material) {
+        const Material& m = scene.materials[material];
+        if (m.transmission > 0.0f) f.features |= gpu::FEATURE_GLASS;
+        if (m.transmission < 1.0f && m.metallic > 0.0f) f.features |= gpu::FEATURE_METAL;
+    };
+    f.triangles.resize(nt);
+    f.normals.resize(nt);
+    for (uint32_t i = 0; i < nt; ++i) {
+        const Triangle& t = scene.triangles[i];
+        gpu::Triangle& g = f.triangles[i];
+        g.p0 = t.p[0];
+        g.p1 = t.p[1];
+        g.p2 = t.p[2];
+        g.material = t.material;
+        g.light = gpu::NONE;
+        for (int k = 0; k < 3; ++k) (&f.normals[i].n0)[k] = glm::vec4(t.n[k], 0.0f);
+        if (t.has_normals) f.features |= gpu::FEATURE_SHADING_NORMALS;
+        used(t.material);
+        const Material& m = scene.materials[t.material];
+        float area = 0.5f * glm::length(glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]));
+        float p = luminance(m.emission) * area * float(M_PI) * (m.double_sided ? 2.0f : 1.0f);
+        if (m.emits() && p > 0.0f && std::isfinite(p)) {
+            g.light = static_cast<uint32_t>(f.lights.size());
+            f.lights.push_back({gpu::LIGHT_TRIANGLE, i, 0.0f, 0.0f});
+            power.push_back(p);
+        }
+    }
+    for (uint32_t i = 0; i < scene.spheres.size(); ++i) {
+        const Sphere& s = scene.spheres[i];
+        gpu::Sphere g{};
+        g.center = s.center;
+        g.radius = s.radius;
+        g.material = s.material;
+        g.light = gpu::NONE;
+        used(s.material);
+        const Material& m = scene.materials[s.material];
+        float p = luminance(m.emission) * 4.0f * float(M_PI) * s.radius * s.radius * float(M_PI);
+        if (m.emits() && p > 0.0f && std::isfinite(p)) {
+            g.light = static_cast<uint32_t>(f.lights.size());
+            f.lights.push_back({gpu::LIGHT_SPHERE, i, 0.0f, 0.0f});
+            power.push_back(p);
+        }
+        f.spheres.push_back(g);
+    }
+    if (!f.spheres.empty()) f.features |= gpu::FEATURE_SPHERES;
+    if (!f.lights.empty()) {
+        f.features |= gpu::FEATURE_AREA_LIGHTS;
+        double total = std::accumulate(power.begin(), power.end(), 0.0);
+        double cdf = 0.0;
+        for (size_t i = 0; i < f.lights.size(); ++i) {
+            f.lights[i].pick_probability = static_cast<float>(power[i] / total);
+            cdf += power[i] / total;
+            f.lights[i].cdf = static_cast<float>(cdf);
+        }
+        f.lights.back().cdf = 1.0f; // u < 1 always lands on a light
+    }
+
+    for (const PunctualLight& l : scene.punctual_lights) {
+        gpu::PunctualLight g{};
+        g.position = l.position;
+        g.direction = l.direction;
+        g.intensity = l.intensity;
+        g.kind = l.kind == PunctualKind::Point  ? gpu::PUNCTUAL_POINT
+                 : l.kind == PunctualKind::Spot ? gpu::PUNCTUAL_SPOT
+                                                : gpu::PUNCTUAL_DIRECTIONAL;
+        g.cos_inner = std::cos(l.inner_cone);
+        g.cos_outer = std::cos(l.outer_cone);
+        f.punctual.push_back(g);
+    }
+    if (!f.punctual.empty()) f.features |= gpu::FEATURE_PUNCTUAL_LIGHTS;
+    if (scene.camera.aperture_radius > 0.0f) f.features |= gpu::FEATURE_THIN_LENS;
+    return f;
+}
+
+void strata_grid(uint32_t spp, uint32_t& strata_x, uint32_t& strata_y) {
+    uint32_t x = static_cast<uint32_t>(std::sqrt(static_cast<double>(spp)));
+    while (x > 1 && spp % x != 0) --x;
+    strata_x = std::max(1u, x);
+    strata_y = std::max(1u, spp / strata_x);
+}
+
+gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
+                               const RenderSettings& settings) {
+    gpu::SceneGlobals g{};
+    const Camera& c = scene.camera;
+    g.camera_position = glm::vec4(c.position, 1.0f);
+    g.camera_right = glm::vec4(c.right, 0.0f);
+    g.camera_up = glm::vec4(c.up, 0.0f);
+    g.camera_forward = glm::vec4(c.forward, 0.0f);
+    g.background = glm::vec4(scene.background, 0.0f);
+    g.tan_half_fov_y = std::tan(0.5f * c.yfov);
+    g.aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+    g.aperture_radius = c.aperture_radius;
+    g.focus_distance = c.focus_distance;
+    g.shutter_open = c.shutter_open;
+    g.shutter_close = c.shutter_close;
+    g.width = settings.width;
+    g.height = settings.height;
+    g.num_triangles = static_cast<uint32_t>(flat.triangles.size());
+    g.num_spheres = static_cast<uint32_t>(flat.spheres.size());
+    g.num_lights = static_cast<uint32_t>(flat.lights.size());
+    g.num_punctual = static_cast<uint32_t>(flat.punctual.size());
+    g.max_bounces = settings.max_bounces;
+    g.strata = std::max(1u, settings.spp);
+    strata_grid(g.strata, g.strata_x, g.strata_y);
+    g.seed = settings.seed;
+    return g;
+}
+
+std::vector<VkDescriptorType> render_bindings() {
+    std::vector<VkDescriptorType> b(gpu::BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    return b;
+}
+
+template <typename T>
+static vk::Buffer storage(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+    vk::Buffer b(ctx, data.size() * sizeof(T), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, what);
+    b.upload(data.data(), data.size() * sizeof(T));
+    return b;
+}
+
+std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
+                                     const gpu::SceneGlobals& globals) {
+    std::vector<vk::Buffer> b(gpu::BINDING_COUNT);
+    b[gpu::BINDING_GLOBALS] = vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                         "globals");
+    b[gpu::BINDING_GLOBALS].upload(&globals, sizeof(globals));
+    b[gpu::BINDING_NODES] = storage(ctx, flat.nodes, "BVH nodes");
+    b[gpu::BINDING_PRIM_INDEX] = storage(ctx, flat.prim_index, "BVH primitive index");
+    b[gpu::BINDING_TRIANGLES] = storage(ctx, flat.triangles, "triangles");
+    b[gpu::BINDING_NORMALS] = storage(ctx, flat.normals, "normals");
+    b[gpu::BINDING_SPHERES] = storage(ctx, flat.spheres, "spheres");
+    b[gpu::BINDING_MATERIALS] = storage(ctx, flat.materials, "materials");
+    b[gpu::BINDING_LIGHTS] = storage(ctx, flat.lights, "lights");
+    b[gpu::BINDING_PUNCTUAL] = storage(ctx, flat.punctual, "punctual lights");
+    uint64_t pixels = uint64_t(globals.width) * globals.height;
+    b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * 2 * sizeof(glm::vec4),
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
+    b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t) * 2,
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "statistics");
+    return b;
+}
+
+Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
+                   uint32_t sampler)
+    : ctx_(ctx), globals_(globals), buffers_(upload_scene(ctx, flat, globals)) {
+    pipeline_ = std::make_unique<vk::ComputePipeline>(
+        ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
+        render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
+        std::vector<uint32_t>{flat.features, sampler});
+    for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
+    if (ctx.timestamp_period_ns() > 0.0) {
+        VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        qi.queryCount = 2;
+        vk::check(vkCreateQueryPool(ctx.device, &qi, nullptr, &queries_), "vkCreateQueryPool");
+    }
+    reset();
+}
+
+Renderer::~Renderer() {
+    if (queries_) vkDestroyQueryPool(ctx_.device, queries_, nullptr);
+}
+
+void Renderer::reset() {
+    buffers_[gpu::BINDING_ACCUM].fill_zero();
+    samples_done_ = 0;
+    primary_rays_ = 0;
+    total_rays_ = 0;
+    device_seconds_ = 0.0;
+}
+
+void Renderer::pass(uint32_t first_sample, uint32_t samples) {
+    VkCommandBuffer cmd = ctx_.begin_commands();
+    // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every
+    // pass and the host keeps the 64-bit totals.
+    vkCmdFillBuffer(cmd, buffers_[gpu::BINDING_STATS].handle(), 0, VK_WHOLE_SIZE, 0);
+    VkMemoryBarrier fill{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    fill.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    fill.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         0, 1, &fill, 0, nullptr, 0, nullptr);
+    if (queries_) {
+        vkCmdResetQueryPool(cmd, queries_, 0, 2);
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    }
+    // One dispatch per tile; tiles touch disjoint pixels, so they need no barrier between them.
+    for (uint32_t y = 0; y < globals_.height; y += TILE) {
+        for (uint32_t x = 0; x < globals_.width; x += TILE) {
+            gpu::DispatchParams p{x, y, first_sample, samples};
+            uint32_t w = std::min(TILE, globals_.width - x);
+            uint32_t h = std::min(TILE, globals_.height - y);
+            pipeline_->dispatch(cmd, &p, (w + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
+                                (h + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
+        }
+    }
+    vk::compute_barrier(cmd);
+    if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+    auto t0 = std::chrono::steady_clock::now();
+    ctx_.submit_and_wait(cmd);
+    double host = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (queries_) {
+        uint64_t ts[2];
+        vk::check(vkGetQueryPoolResults(ctx_.device, queries_, 0, 2, sizeof(ts), ts,
+                                        sizeof(uint64_t), VK_QUERY_RESULT_64_BIT |
+                                                              VK_QUERY_RESULT_WAIT_BIT),
+                  "vkGetQueryPoolResults");
+        device_seconds_ += double(ts[1] - ts[0]) * ctx_.timestamp_period_ns() * 1e-9;
+    } else {
+        device_seconds_ += host;
+    }
+    uint32_t counts[gpu::STAT_COUNT];
+    buffers_[gpu::BINDING_STATS].download(counts, sizeof(counts));
+    primary_rays_ += counts[gpu::STAT_PRIMARY_RAYS];
+    total_rays_ += counts[gpu::STAT_TOTAL_RAYS];
+}
+
+void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress) {
+    uint32_t done = 0;
+    uint32_t batch = 1;
+    auto start = std::chrono::steady_clock::now();
+    while (done < samples) {
+        uint32_t k = std::min(batch, samples - done);
+        auto t0 = std::chrono::steady_clock::now();
+        pass(samples_done_, k);
+        double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        samples_done_ += k;
+        done += k;
+        // Grow or shrink the batch towards the target pass time (at most doubling a step).
+        double per_sample = dt / k;
+        uint32_t ideal = per_sample > 0.0
+                             ? static_cast<uint32_t>(std::clamp(PASS_TARGET_SECONDS / per_sample,
+                                                                1.0, 4096.0))
+                             : 4096u;
+        batch = std::clamp(ideal, 1u, std::max(1u, 2 * k));
+        if (progress)
+            progress({done, samples,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count()});
+    }
+}
+
+std::vector<float> Renderer::image() {
+    uint64_t pixels = uint64_t(globals_.width) * globals_.height;
+    std::vector<glm::vec4> acc(pixels * 2);
+    buffers_[gpu::BINDING_ACCUM].download(acc.data(), acc.size() * sizeof(glm::vec4));
+    std::vector<float> rgba(pixels * 4);
+    for (uint64_t i = 0; i < pixels; ++i) {
+        glm::vec4 s = acc[2 * i];
+        float n = s.w > 0.0f ? s.w : 1.0f;
+        rgba[4 * i + 0] = s.x / n;
+        rgba[4 * i + 1] = s.y / n;
+        rgba[4 * i + 2] = s.z / n;
+        rgba[4 * i + 3] = 1.0f;
+    }
+    return rgba;
+}
+
+
+} // namespace drt

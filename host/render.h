@@ -1,0 +1,99 @@
+// render.h — from a loaded Scene to an accumulated image. flatten() turns the scene into the
+// GPU arrays of shaders/layout.h (with the BVH and the light table) and picks the feature bits
+// the kernel is specialised with; Renderer owns the buffers and the render pipeline, adds
+// samples per pixel in bounded dispatches, and reads back sum / count.
+#pragma once
+
+#include "bvh.h"
+#include "layout.h"
+#include "scene/scene.h"
+#include "vk/buffer.h"
+#include "vk/pipeline.h"
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace drt {
+
+struct RenderSettings {
+    uint32_t width = 512;
+    uint32_t height = 512;
+    uint32_t spp = 64; // the stratification epoch: jittered visits each stratum once per spp
+    uint32_t sampler = gpu::SAMPLER_JITTERED;
+    uint32_t max_bounces = 8;
+    uint32_t seed = 0;
+};
+
+// Everything the kernel reads, as flat arrays.
+struct FlatScene {
+    std::vector<gpu::BvhNode> nodes;
+    std::vector<uint32_t> prim_index;
+    std::vector<gpu::Triangle> triangles;
+    std::vector<gpu::TriangleNormals> normals;
+    std::vector<gpu::Sphere> spheres;
+    std::vector<gpu::Material> materials;
+    std::vector<gpu::AreaLight> lights;
+    std::vector<gpu::PunctualLight> punctual;
+    uint32_t features = 0; // FEATURE_* bits the scene needs
+    Bvh bvh;               // the tree's statistics (its arrays are moved into nodes/prim_index)
+};
+
+FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options = {});
+
+// Splits spp into strata_x * strata_y = spp with strata_x the largest divisor <= sqrt(spp).
+void strata_grid(uint32_t spp, uint32_t& strata_x, uint32_t& strata_y);
+
+gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
+                               const RenderSettings& settings);
+
+struct Progress {
+    uint32_t samples_done;
+    uint32_t samples_total;
+    double seconds;
+};
+
+class Renderer {
+public:
+    Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
+             uint32_t sampler);
+
+    void reset(); // zero the accumulation and the ray counters
+    // Adds `samples` per pixel, sample indices continuing from samples_done(). Calls
+    // `progress` after each submitted pass.
+    void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {});
+    // Mean radiance, RGBA float, row 0 at the top, A = 1.
+    std::vector<float> image();
+
+    uint32_t samples_done() const { return samples_done_; }
+    uint64_t primary_rays() const { return primary_rays_; }
+    uint64_t total_rays() const { return total_rays_; }
+    double device_seconds() const { return device_seconds_; }
+    const gpu::SceneGlobals& globals() const { return globals_; }
+    vk::Buffer& buffer(uint32_t binding) { return buffers_.at(binding); }
+
+private:
+    void pass(uint32_t first_sample, uint32_t samples);
+    vk::Context& ctx_;
+    gpu::SceneGlobals globals_;
+    std::vector<vk::Buffer> buffers_; // indexed by BINDING_*
+    std::unique_ptr<vk::ComputePipeline> pipeline_;
+    VkQueryPool queries_ = VK_NULL_HANDLE;
+    uint32_t samples_done_ = 0;
+    uint64_t primary_rays_ = 0;
+    uint64_t total_rays_ = 0;
+    double device_seconds_ = 0.0;
+
+public:
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+};
+
+// The descriptor types of the render kernel's set, by binding (shaders/bindings.glsl).
+std::vector<VkDescriptorType> render_bindings();
+// Uploads a flattened scene into buffers indexed by binding (accumulation sized for the image).
+std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
+                                     const gpu::SceneGlobals& globals);
+
+} // namespace drt

@@ -1,0 +1,47 @@
+// buffer.h — storage and uniform buffers. Memory is device-local; when that memory is also
+// host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly, otherwise
+// uploads and downloads go through a staging buffer.
+#pragma once
+
+#include "vk/context.h"
+
+#include <cstddef>
+#include <string>
+
+namespace drt::vk {
+
+enum class Memory {
+    Device,  // device-local, mapped when it is host-visible too
+    Staging, // host-visible, for copies
+};
+
+class Buffer {
+public:
+    Buffer() = default;
+    // `what` names the buffer in errors ("triangles", ...). A zero size is rounded up to 16 so
+    // every binding is valid even when the scene has none of that primitive.
+    Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
+           Memory memory = Memory::Device);
+    ~Buffer();
+    Buffer(Buffer&& other) noexcept;
+    Buffer& operator=(Buffer&& other) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    void upload(const void* data, VkDeviceSize size, VkDeviceSize offset = 0);
+    void download(void* data, VkDeviceSize size, VkDeviceSize offset = 0);
+    void fill_zero();
+
+    VkBuffer handle() const { return buffer_; }
+    VkDeviceSize size() const { return size_; }
+
+private:
+    void release();
+    Context* ctx_ = nullptr;
+    VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkDeviceSize size_ = 0;
+    void* mapped_ = nullptr;
+};
+
+} // namespace drt::vk

@@ -1,0 +1,207 @@
+// context.cpp — instance, validation messenger, device choice and the compute queue.
+#include "vk/context.h"
+
+#include "scene/scene.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace drt::vk {
+
+std::atomic<int> Context::messages_{0};
+
+void check(VkResult result, const char* what) {
+    if (result == VK_SUCCESS) return;
+    std::string reason = result == VK_ERROR_OUT_OF_DEVICE_MEMORY ? "out of device memory"
+                         : result == VK_ERROR_OUT_OF_HOST_MEMORY ? "out of host memory"
+                         : result == VK_ERROR_DEVICE_LOST        ? "device lost"
+                         : result == VK_ERROR_INITIALIZATION_FAILED
+                             ? "initialization failed (is a Vulkan driver installed?)"
+                             : "VkResult " + std::to_string(static_cast<int>(result));
+    throw Error(std::string(what) + " failed: " + reason);
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(
+    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
+    const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+        messages_++;
+        std::fprintf(stderr, "drt: validation: %s\n", data->pMessage);
+    }
+    return VK_FALSE;
+}
+
+static bool env_flag(const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v && std::strcmp(v, "0") != 0;
+}
+
+static std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+static bool has_layer(const char* name) {
+    uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    for (auto& l : layers)
+        if (std::strcmp(l.layerName, name) == 0) return true;
+    return false;
+}
+
+// Higher is better: discrete GPU, integrated, virtual, then CPU (lavapipe).
+static int device_rank(VkPhysicalDeviceType type) {
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
+    default: return 0;
+    }
+}
+
+Context::Context(const ContextOptions& options) {
+    validation = options.validation || env_flag("DRT_VALIDATION");
+    const char* layer = "VK_LAYER_KHRONOS_validation";
+    if (validation && !has_layer(layer))
+        throw Error("validation requested but VK_LAYER_KHRONOS_validation is not installed "
+                    "(apt-get install vulkan-validationlayers)");
+
+    std::vector<const char*> extensions;
+    for (auto& e : options.instance_extensions) extensions.push_back(e.c_str());
+    if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "drt";
+    app.apiVersion = VK_API_VERSION_1_1;
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    messenger_info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                                     VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    messenger_info.pfnUserCallback = on_message;
+
+    VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ici.pApplicationInfo = &app;
+    ici.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+    ici.ppEnabledExtensionNames = extensions.data();
+    if (validation) {
+        ici.enabledLayerCount = 1;
+        ici.ppEnabledLayerNames = &layer;
+        ici.pNext = &messenger_info; // also reports problems of vkCreate/DestroyInstance
+    }
+    check(vkCreateInstance(&ici, nullptr, &instance), "vkCreateInstance");
+    if (validation) {
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+        check(create(instance, &messenger_info, nullptr, &messenger_), "debug messenger");
+    }
+
+    uint32_t count = 0;
+    vkEnumeratePhysicalDevices(instance, &count, nullptr);
+    std::vector<VkPhysicalDevice> devices(count);
+    vkEnumeratePhysicalDevices(instance, &count, devices.data());
+    if (devices.empty()) throw Error("no Vulkan device found (apt-get install mesa-vulkan-drivers)");
+
+    std::string want = options.device;
+    if (want.empty() && std::getenv("DRT_DEVICE")) want = std::getenv("DRT_DEVICE");
+    int best = -1;
+    std::string names;
+    for (auto d : devices) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(d, &p);
+        names += (names.empty() ? "" : ", ") + std::string(p.deviceName);
+        if (p.apiVersion < VK_API_VERSION_1_1) continue;
+        if (!want.empty() && lower(p.deviceName).find(lower(want)) == std::string::npos) continue;
+        uint32_t nq = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, nullptr);
+        std::vector<VkQueueFamilyProperties> families(nq);
+        vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, families.data());
+        for (uint32_t q = 0; q < nq; ++q) {
+            if (!(families[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+            if (device_rank(p.deviceType) > best) {
+                best = device_rank(p.deviceType);
+                physical = d;
+                queue_family = q;
+                properties = p;
+                timestamp_period_ = families[q].timestampValidBits ? p.limits.timestampPeriod : 0.0;
+            }
+            break;
+        }
+    }
+    if (physical == VK_NULL_HANDLE) {
+        if (!want.empty())
+            throw Error("no Vulkan device matches '" + want + "' (devices: " + names + ")");
+        throw Error("no Vulkan 1.1 device with a compute queue (devices: " + names + ")");
+    }
+    vkGetPhysicalDeviceMemoryProperties(physical, &memory);
+
+    float priority = 1.0f;
+    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qci.queueFamilyIndex = queue_family;
+    qci.queueCount = 1;
+    qci.pQueuePriorities = &priority;
+    std::vector<const char*> dev_ext;
+    for (auto& e : options.device_extensions) dev_ext.push_back(e.c_str());
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qci;
+    dci.enabledExtensionCount = static_cast<uint32_t>(dev_ext.size());
+    dci.ppEnabledExtensionNames = dev_ext.data();
+    check(vkCreateDevice(physical, &dci, nullptr, &device), "vkCreateDevice");
+    vkGetDeviceQueue(device, queue_family, 0, &queue);
+
+    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pci.queueFamilyIndex = queue_family;
+    check(vkCreateCommandPool(device, &pci, nullptr, &command_pool), "vkCreateCommandPool");
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    check(vkCreateFence(device, &fci, nullptr, &fence_), "vkCreateFence");
+}
+
+Context::~Context() {
+    if (device) {
+        vkDeviceWaitIdle(device);
+        vkDestroyFence(device, fence_, nullptr);
+        vkDestroyCommandPool(device, command_pool, nullptr);
+        vkDestroyDevice(device, nullptr);
+    }
+    if (messenger_) {
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
+        destroy(instance, messenger_, nullptr);
+    }
+    if (instance) vkDestroyInstance(instance, nullptr);
+}
+
+VkCommandBuffer Context::begin_commands() {
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = command_pool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    VkCommandBuffer cmd;
+    check(vkAllocateCommandBuffers(device, &ai, &cmd), "vkAllocateCommandBuffers");
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
+    return cmd;
+}
+
+void Context::submit_and_wait(VkCommandBuffer cmd) {
+    check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    check(vkQueueSubmit(queue, 1, &si, fence_), "vkQueueSubmit");
+    check(vkWaitForFences(device, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    check(vkResetFences(device, 1, &fence_), "vkResetFences");
+    vkFreeCommandBuffers(device, command_pool, 1, &cmd);
+}
+
+} // namespace drt::vk

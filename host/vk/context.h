@@ -1,0 +1,65 @@
+// context.h — the Vulkan instance, the chosen device and its compute queue. Picks a GPU when
+// there is one, else lavapipe (a discrete GPU first, then integrated, virtual, CPU); a
+// substring (--device or DRT_DEVICE) picks by name. With validation on (DRT_VALIDATION=1 or
+// ContextOptions::validation) every validation message is printed and counted: tests fail on
+// a non-zero count.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace drt::vk {
+
+// Throws drt::Error naming the call when a Vulkan call fails.
+void check(VkResult result, const char* what);
+
+struct ContextOptions {
+    std::string device; // substring of the device name; empty: DRT_DEVICE or the best device
+    bool validation = false; // also switched on by DRT_VALIDATION=1
+    std::vector<std::string> instance_extensions; // e.g. the window system's, for the viewer
+    std::vector<std::string> device_extensions;
+};
+
+class Context {
+public:
+    explicit Context(const ContextOptions& options = {});
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    uint32_t queue_family = 0;
+    VkCommandPool command_pool = VK_NULL_HANDLE;
+    VkPhysicalDeviceProperties properties{};
+    VkPhysicalDeviceMemoryProperties memory{};
+    bool validation = false;
+
+    std::string device_name() const { return properties.deviceName; }
+    // Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
+    double timestamp_period_ns() const { return timestamp_period_; }
+
+    // One-shot command buffer: record, submit, wait.
+    VkCommandBuffer begin_commands();
+    void submit_and_wait(VkCommandBuffer cmd);
+
+    // Validation messages (warnings and errors) seen by any context of this process.
+    static int validation_messages() { return messages_.load(); }
+
+private:
+    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkFence fence_ = VK_NULL_HANDLE;
+    double timestamp_period_ = 0.0;
+    static std::atomic<int> messages_;
+    static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT,
+                                                     VkDebugUtilsMessageTypeFlagsEXT,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT*,
+                                                     void*);
+};
+
+} // namespace drt::vk

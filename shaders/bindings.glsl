@@ -1,0 +1,33 @@
+// bindings.glsl — the descriptor set of the render kernels, declared from layout.h's binding
+// numbers. render.comp and the shader unit tests include it, so both read the scene exactly
+// the way the host (host/render.cpp) uploads it.
+#ifndef DRT_BINDINGS_GLSL
+#define DRT_BINDINGS_GLSL
+
+#include "layout.h"
+
+layout(constant_id = 0) const uint FEATURES = 0u;
+layout(constant_id = 1) const uint SAMPLER = 2u;
+
+const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
+const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;
+const bool HAS_PUNCTUAL_LIGHTS = (FEATURES & FEATURE_PUNCTUAL_LIGHTS) != 0u;
+const bool HAS_METAL = (FEATURES & FEATURE_METAL) != 0u;
+const bool HAS_GLASS = (FEATURES & FEATURE_GLASS) != 0u;
+const bool HAS_THIN_LENS = (FEATURES & FEATURE_THIN_LENS) != 0u;
+const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
+const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
+
+layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
+layout(std430, binding = BINDING_NODES) readonly buffer Nodes { BvhNode nodes[]; };
+layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
+layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
+layout(std430, binding = BINDING_NORMALS) readonly buffer Normals { TriangleNormals normals[]; };
+layout(std430, binding = BINDING_SPHERES) readonly buffer Spheres { Sphere spheres[]; };
+layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { Material materials[]; };
+layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { AreaLight lights[]; };
+layout(std430, binding = BINDING_PUNCTUAL) readonly buffer Punctual { PunctualLight punctual[]; };
+layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
+layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
+
+#endif

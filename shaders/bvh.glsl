@@ -1,0 +1,95 @@
+// bvh.glsl — stack-based traversal of the BVH that host/bvh.cpp builds (node layout in
+// layout.h): closest hit for paths, any hit for shadow rays. Both children of an inner node
+// are tested and the nearer visited first; the farther waits on the stack only if its box is
+// hit before the current closest t.
+#ifndef DRT_BVH_GLSL
+#define DRT_BVH_GLSL
+
+#include "intersect.glsl"
+
+struct Hit {
+    float t;
+    uint prim; // < num_triangles: triangle; else sphere (prim - num_triangles)
+    vec2 bary; // triangle barycentrics of p1, p2
+};
+
+// Tests primitive `prim` and shortens hit.t when it is nearer.
+bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit) {
+    float t;
+    if (!HAS_SPHERES || prim < globals.num_triangles) {
+        Triangle tri = triangles[prim];
+        vec2 bary;
+        if (intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary)) {
+            hit.t = t;
+            hit.prim = prim;
+            hit.bary = bary;
+            return true;
+        }
+    } else {
+        Sphere s = spheres[prim - globals.num_triangles];
+        if (intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, t)) {
+            hit.t = t;
+            hit.prim = prim;
+            hit.bary = vec2(0.0);
+            return true;
+        }
+    }
+    return false;
+}
+
+// Nearest hit in (t_min, t_max); or, with any_hit, whether anything lies there at all.
+bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
+    hit.t = t_max;
+    hit.prim = NONE;
+    hit.bary = vec2(0.0);
+    RayShear sh = make_shear(ray.dir);
+    vec3 inv_dir = safe_inverse(ray.dir);
+    if (intersect_box(ray.origin, inv_dir, nodes[0].lo, nodes[0].hi, t_max) == 1e30) return false;
+
+    uint stack[BVH_STACK_SIZE];
+    uint sp = 0u;
+    uint node = 0u;
+    while (true) {
+        BvhNode n = nodes[node];
+        if (n.count > 0u) {
+            for (uint i = 0u; i < n.count; ++i) {
+                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, hit) && any_hit)
+                    return true;
+            }
+            if (sp == 0u) break;
+            node = stack[--sp];
+            continue;
+        }
+        uint c0 = n.left_first;
+        uint c1 = c0 + 1u;
+        float d0 = intersect_box(ray.origin, inv_dir, nodes[c0].lo, nodes[c0].hi, hit.t);
+        float d1 = intersect_box(ray.origin, inv_dir, nodes[c1].lo, nodes[c1].hi, hit.t);
+        if (d0 > d1) {
+            float td = d0;
+            d0 = d1;
+            d1 = td;
+            uint tc = c0;
+            c0 = c1;
+            c1 = tc;
+        }
+        if (d0 == 1e30) {
+            if (sp == 0u) break;
+            node = stack[--sp];
+            continue;
+        }
+        node = c0;
+        if (d1 != 1e30) stack[sp++] = c1;
+    }
+    return hit.prim != NONE;
+}
+
+bool trace_closest(Ray ray, float t_min, float t_max, out Hit hit) {
+    return traverse(ray, t_min, t_max, false, hit);
+}
+
+bool occluded(Ray ray, float t_min, float t_max) {
+    Hit hit;
+    return traverse(ray, t_min, t_max, true, hit);
+}
+
+#endif

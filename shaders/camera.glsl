@@ -1,0 +1,30 @@
+// camera.glsl — primary rays. Pinhole: through the pixel sample on the view plane at unit
+// distance along the view axis (Shirley 4.3). Thin lens (Suffern 10.2): the ray starts at a
+// lens point l = aperture_radius * concentric_disk(u) and passes through the point where the
+// pinhole ray meets the plane of focus, focus_distance along the view axis.
+#ifndef DRT_CAMERA_GLSL
+#define DRT_CAMERA_GLSL
+
+#include "intersect.glsl"
+#include "sampling.glsl"
+
+// film: position in pixels, x right and y down from the top-left corner of the image.
+Ray camera_ray(vec2 film, vec2 lens_u, float time) {
+    float px = (2.0 * film.x / float(globals.width) - 1.0) * globals.tan_half_fov_y * globals.aspect;
+    float py = (1.0 - 2.0 * film.y / float(globals.height)) * globals.tan_half_fov_y;
+    vec3 d = px * globals.camera_right.xyz + py * globals.camera_up.xyz + globals.camera_forward.xyz;
+    Ray ray;
+    ray.origin = globals.camera_position.xyz;
+    ray.time = time;
+    if (HAS_THIN_LENS) {
+        vec3 focus = ray.origin + globals.focus_distance * d; // d's view-axis component is 1
+        vec2 l = globals.aperture_radius * concentric_disk(lens_u);
+        ray.origin += l.x * globals.camera_right.xyz + l.y * globals.camera_up.xyz;
+        ray.dir = normalize(focus - ray.origin);
+    } else {
+        ray.dir = normalize(d);
+    }
+    return ray;
+}
+
+#endif

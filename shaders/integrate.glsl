@@ -1,0 +1,169 @@
+// integrate.glsl — the path tracer: radiance along one camera ray (Kajiya 1986), with
+// next-event estimation at diffuse vertices combined with BSDF sampling by multiple importance
+// sampling (Veach 1997, power heuristic), specular (metal, glass) vertices followed by their
+// sampled direction only, and Russian roulette (unbiased: survivors are divided by the
+// survival probability). `max_bounces` counts scattering events (DESIGN.md, --max-bounces).
+#ifndef DRT_INTEGRATE_GLSL
+#define DRT_INTEGRATE_GLSL
+
+#include "bvh.glsl"
+#include "lights.glsl"
+#include "materials.glsl"
+
+// Paths roulette from this many scattering events on (pbrt and Mitsuba use 3-5).
+const uint ROULETTE_DEPTH = 3u;
+
+// Spawn point off a surface (Waechter & Binder, "A Fast and Robust Method for Avoiding
+// Self-Intersection", Ray Tracing Gems ch. 6): move p along n by a few float ULPs, which
+// scales with |p| and so holds near the origin and 10^5 units away alike.
+vec3 offset_ray(vec3 p, vec3 n) {
+    const float origin = 1.0 / 32.0;
+    const float float_scale = 1.0 / 65536.0;
+    const float int_scale = 256.0;
+    ivec3 of_i = ivec3(int_scale * n);
+    vec3 p_i = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -of_i.x : of_i.x)),
+                    intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -of_i.y : of_i.y)),
+                    intBitsToFloat(floatBitsToInt(p.z) + (p.z < 0.0 ? -of_i.z : of_i.z)));
+    return vec3(abs(p.x) < origin ? p.x + float_scale * n.x : p_i.x,
+                abs(p.y) < origin ? p.y + float_scale * n.y : p_i.y,
+                abs(p.z) < origin ? p.z + float_scale * n.z : p_i.z);
+}
+
+float power_heuristic(float a, float b) {
+    float a2 = a * a;
+    float b2 = b * b;
+    return a2 + b2 > 0.0 ? a2 / (a2 + b2) : 0.0;
+}
+
+float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
+
+struct SurfaceHit {
+    vec3 p;        // position, recomputed from the primitive for precision
+    vec3 ng;       // unit geometric normal (triangle: counter-clockwise front; sphere: outward)
+    vec3 ns;       // unit shading normal (same side as ng)
+    uint material;
+    uint light;    // AreaLight index or NONE
+};
+
+SurfaceHit surface_at(Ray ray, Hit hit) {
+    SurfaceHit sh;
+    if (!HAS_SPHERES || hit.prim < globals.num_triangles) {
+        Triangle tri = triangles[hit.prim];
+        float b0 = 1.0 - hit.bary.x - hit.bary.y;
+        sh.p = b0 * tri.p0 + hit.bary.x * tri.p1 + hit.bary.y * tri.p2;
+        sh.ng = normalize(cross(tri.p1 - tri.p0, tri.p2 - tri.p0));
+        sh.ns = sh.ng;
+        if (HAS_SHADING_NORMALS) {
+            TriangleNormals tn = normals[hit.prim];
+            vec3 n = b0 * tn.n0.xyz + hit.bary.x * tn.n1.xyz + hit.bary.y * tn.n2.xyz;
+            if (dot(n, n) > 0.0) sh.ns = normalize(n);
+            if (dot(sh.ns, sh.ng) < 0.0) sh.ns = -sh.ns;
+        }
+        sh.material = tri.material;
+        sh.light = tri.light;
+    } else {
+        Sphere s = spheres[hit.prim - globals.num_triangles];
+        vec3 p = ray.origin + hit.t * ray.dir;
+        sh.ng = s.radius > 0.0 ? normalize(p - s.center) : -ray.dir;
+        sh.p = s.center + s.radius * sh.ng;
+        sh.ns = sh.ng;
+        sh.material = s.material;
+        sh.light = s.light;
+    }
+    return sh;
+}
+
+// Direct light at a diffuse vertex: one area-light sample and every punctual light, each with
+// a shadow ray. n is the shading normal and ng the geometric normal, both facing the viewer.
+vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, inout Sampler s, inout uint rays) {
+    vec3 result = vec3(0.0);
+    vec3 origin = offset_ray(p, ng);
+    if (HAS_AREA_LIGHTS && globals.num_lights > 0u) {
+        LightSample ls = sample_area_light(p, s);
+        float cos_s = dot(n, ls.dir);
+        if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
+            rays++;
+            Ray shadow = Ray(origin, ls.dir, 0.0);
+            if (!occluded(shadow, 0.0, ls.dist * (1.0 - 1e-4))) {
+                float bsdf_pdf = cos_s / PI;
+                float w = power_heuristic(ls.pdf, bsdf_pdf);
+                result += (albedo / PI) * ls.radiance * cos_s * w / ls.pdf;
+            }
+        }
+    }
+    if (HAS_PUNCTUAL_LIGHTS) {
+        for (uint i = 0u; i < globals.num_punctual; ++i) {
+            LightSample ls = sample_punctual(i, p);
+            float cos_s = dot(n, ls.dir);
+            if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
+            rays++;
+            Ray shadow = Ray(origin, ls.dir, 0.0);
+            float t_max = ls.dist < 1e30 ? ls.dist * (1.0 - 1e-4) : 1e30;
+            if (!occluded(shadow, 0.0, t_max)) result += (albedo / PI) * ls.radiance * cos_s;
+        }
+    }
+    return result;
+}
+
+// Radiance arriving along `ray`. `rays` counts every ray traced (shadow rays included).
+vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
+    vec3 L = vec3(0.0);
+    vec3 beta = vec3(1.0);
+    bool specular = true; // the previous vertex was the camera or a specular lobe: no MIS
+    float prev_pdf = 0.0; // solid-angle pdf of the diffuse direction that led here
+    vec3 prev_p = ray.origin;
+    for (uint depth = 0u;; ++depth) {
+        Hit hit;
+        rays++;
+        if (!trace_closest(ray, 0.0, 1e30, hit)) {
+            L += beta * globals.background.rgb;
+            break;
+        }
+        SurfaceHit sh = surface_at(ray, hit);
+        Material m = materials[sh.material];
+        bool front = dot(ray.dir, sh.ng) < 0.0;
+        vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
+        vec3 ns = front ? sh.ns : -sh.ns;
+
+        if (HAS_AREA_LIGHTS && sh.light != NONE &&
+            (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
+            float w = 1.0;
+            if (!specular) w = power_heuristic(prev_pdf, area_light_pdf(sh.light, hit.prim, prev_p, sh.p));
+            L += beta * m.emission.rgb * w;
+        }
+        if (depth >= globals.max_bounces) break;
+
+        uint lobe = choose_lobe(m, next_1d(s));
+        vec3 dir;
+        vec3 weight;
+        if (HAS_GLASS && lobe == LOBE_GLASS) {
+            if (!scatter_glass(m, ray.dir, ns, ng, front, s, dir, weight)) break;
+            specular = true;
+        } else if (HAS_METAL && lobe == LOBE_METAL) {
+            if (!scatter_metal(m, ray.dir, ns, ng, s, dir, weight)) break;
+            specular = true;
+        } else {
+            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, s, rays);
+            dir = cosine_hemisphere(ns, next_2d(s));
+            float cos_o = dot(dir, ns);
+            if (cos_o <= 0.0 || dot(dir, ng) <= 0.0) break;
+            weight = m.base_color.rgb;
+            prev_pdf = cos_o / PI;
+            specular = false;
+        }
+        beta *= weight;
+        if (depth + 1u >= ROULETTE_DEPTH) {
+            float q = min(max3(beta), 0.95);
+            if (next_1d(s) >= q) break;
+            beta /= q;
+        }
+        if (max3(beta) <= 0.0) break;
+        prev_p = sh.p;
+        // Leave on the side the new direction goes: transmission crosses the surface.
+        ray.origin = offset_ray(sh.p, dot(dir, ng) > 0.0 ? ng : -ng);
+        ray.dir = dir;
+    }
+    return L;
+}
+
+#endif

@@ -1,0 +1,149 @@
+// lights.glsl — next-event estimation. Area lights (emissive triangles and spheres) are picked
+// in proportion to power and sampled for soft shadows: triangles uniformly by area (the course
+// notes' r = c + xi1 a + xi2 b, on a triangle: pbrt-v3 13.6.5), spheres by the solid angle they
+// subtend (pbrt-v3 14.2.2). Punctual lights (KHR_lights_punctual) give hard shadows.
+// All pdfs are per unit solid angle at the shading point and include the pick probability.
+#ifndef DRT_LIGHTS_GLSL
+#define DRT_LIGHTS_GLSL
+
+#include "sampling.glsl"
+
+struct LightSample {
+    vec3 dir;       // from the shading point towards the light, unit
+    float dist;     // to the sampled point (1e30 for directional lights)
+    vec3 radiance;  // emitted radiance (area) or irradiance-at-unit-cosine (punctual)
+    float pdf;      // solid-angle pdf including the pick; 0 marks a delta (punctual) light
+};
+
+// Index of the light whose cdf interval holds u (binary search over AreaLight.cdf).
+uint pick_light(float u) {
+    uint lo = 0u;
+    uint hi = globals.num_lights - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi) / 2u;
+        if (u < lights[mid].cdf) hi = mid;
+        else lo = mid + 1u;
+    }
+    return lo;
+}
+
+// 1 - cos(theta_max) of the cone a sphere subtends, without cancellation for small spheres.
+float one_minus_cos_cone(float sin2_max) {
+    return sin2_max / (1.0 + sqrt(max(0.0, 1.0 - sin2_max)));
+}
+
+// Solid-angle pdf (without the pick) of reaching point q with normal nq on the emitter from p.
+float triangle_pdf(Triangle tri, vec3 p, vec3 q) {
+    vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
+    float area = 0.5 * length(c);
+    vec3 w = q - p;
+    float d2 = dot(w, w);
+    float cos_l = abs(dot(normalize(c), w)) / sqrt(d2);
+    return cos_l > 0.0 && area > 0.0 ? d2 / (cos_l * area) : 0.0;
+}
+
+float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
+    vec3 pc = sp.center - p;
+    float dc2 = dot(pc, pc);
+    float r2 = sp.radius * sp.radius;
+    if (dc2 > r2) return 1.0 / (2.0 * PI * one_minus_cos_cone(r2 / dc2));
+    vec3 w = q - p;
+    float d2 = dot(w, w);
+    float cos_l = abs(dot(normalize(q - sp.center), w)) / sqrt(d2);
+    return cos_l > 0.0 ? d2 / (cos_l * 4.0 * PI * r2) : 0.0;
+}
+
+// pdf that next-event estimation would have chosen point q of primitive `prim` from p.
+float area_light_pdf(uint light, uint prim, vec3 p, vec3 q) {
+    float pick = lights[light].pick_probability;
+    if (!HAS_SPHERES || prim < globals.num_triangles) return pick * triangle_pdf(triangles[prim], p, q);
+    return pick * sphere_pdf(spheres[prim - globals.num_triangles], p, q);
+}
+
+LightSample sample_area_light(vec3 p, inout Sampler s) {
+    LightSample ls;
+    ls.pdf = 0.0;
+    ls.radiance = vec3(0.0);
+    ls.dir = vec3(0.0, 0.0, 1.0);
+    ls.dist = 0.0;
+    float u_pick = next_1d(s);
+    vec2 u = next_2d(s);
+    uint li = pick_light(u_pick);
+    AreaLight light = lights[li];
+    if (light.pick_probability <= 0.0) return ls;
+    if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
+        Triangle tri = triangles[light.prim];
+        vec2 b = uniform_triangle(u);
+        vec3 q = (1.0 - b.x - b.y) * tri.p0 + b.x * tri.p1 + b.y * tri.p2;
+        vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
+        vec3 w = q - p;
+        float d = length(w);
+        if (d <= 0.0) return ls;
+        ls.dir = w / d;
+        ls.dist = d;
+        Material m = materials[tri.material];
+        // A triangle emits from its counter-clockwise front unless double-sided.
+        bool front = dot(c, ls.dir) < 0.0;
+        if (!front && (m.flags & MATERIAL_DOUBLE_SIDED) == 0u) return ls;
+        ls.radiance = m.emission.rgb;
+        ls.pdf = light.pick_probability * triangle_pdf(tri, p, q);
+    } else {
+        Sphere sp = spheres[light.prim];
+        Material m = materials[sp.material];
+        vec3 pc = sp.center - p;
+        float dc2 = dot(pc, pc);
+        float r2 = sp.radius * sp.radius;
+        if (dc2 > r2) {
+            // Outside: uniform in the cone of directions that see the sphere.
+            float dc = sqrt(dc2);
+            float sin2_max = r2 / dc2;
+            float cos_max = sqrt(max(0.0, 1.0 - sin2_max));
+            ls.dir = uniform_cone(pc / dc, cos_max, u);
+            float cos_t = dot(ls.dir, pc / dc);
+            // Nearer root of the ray-sphere quadratic; the tangent point at the cone's rim.
+            ls.dist = dc * cos_t - sqrt(max(0.0, r2 - dc2 * (1.0 - cos_t * cos_t)));
+            ls.radiance = m.emission.rgb;
+            ls.pdf = light.pick_probability / (2.0 * PI * one_minus_cos_cone(sin2_max));
+        } else {
+            // Inside: uniform by area; the inside is the back face.
+            if ((m.flags & MATERIAL_DOUBLE_SIDED) == 0u) return ls;
+            vec3 q = sp.center + sp.radius * uniform_sphere(u);
+            vec3 w = q - p;
+            float d = length(w);
+            if (d <= 0.0) return ls;
+            ls.dir = w / d;
+            ls.dist = d;
+            ls.radiance = m.emission.rgb;
+            ls.pdf = light.pick_probability * sphere_pdf(sp, p, q);
+        }
+    }
+    return ls;
+}
+
+// Punctual light i seen from p: radiance holds the irradiance on a surface facing the light
+// (I / d^2 for point and spot, with the spot's smooth cone falloff from the KHR_lights_punctual
+// specification; E for directional lights).
+LightSample sample_punctual(uint i, vec3 p) {
+    PunctualLight l = punctual[i];
+    LightSample ls;
+    ls.pdf = 0.0;
+    if (l.kind == PUNCTUAL_DIRECTIONAL) {
+        ls.dir = -l.direction;
+        ls.dist = 1e30;
+        ls.radiance = l.intensity;
+        return ls;
+    }
+    vec3 w = l.position - p;
+    float d2 = dot(w, w);
+    ls.dist = sqrt(d2);
+    ls.dir = w / max(ls.dist, 1e-30);
+    ls.radiance = d2 > 0.0 ? l.intensity / d2 : vec3(0.0);
+    if (l.kind == PUNCTUAL_SPOT) {
+        float scale = 1.0 / max(0.001, l.cos_inner - l.cos_outer);
+        float a = clamp((dot(l.direction, -ls.dir) - l.cos_outer) * scale, 0.0, 1.0);
+        ls.radiance *= a * a;
+    }
+    return ls;
+}
+
+#endif

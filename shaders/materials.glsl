@@ -1,0 +1,83 @@
+// materials.glsl — how a surface scatters (DESIGN.md, "Materials"):
+//  - diffuse: Lambertian, cosine-weighted sampling (pdf cos/pi, weight = albedo);
+//  - metal: mirror reflection about the shading normal made fuzzy by roughness, direction =
+//    normalize(R + roughness * random point in the unit ball) (Shirley, "Ray Tracing in One
+//    Weekend" 9.6; the course notes' fuzzy reflection); below the surface it is absorbed;
+//  - glass: exact dielectric Fresnel (pbrt-v3 8.2.1), reflection untinted, refraction tinted
+//    by the albedo and scaled by (eta_i/eta_t)^2 for radiance (pbrt-v3 8.2.3), total internal
+//    reflection, and the same roughness perturbation.
+// A material mixes them stochastically: glass with probability `transmission`, else metal
+// with probability `metallic`, else diffuse. Each lobe's weight is its own albedo, so the mix
+// probabilities cancel and the estimator stays unbiased.
+#ifndef DRT_MATERIALS_GLSL
+#define DRT_MATERIALS_GLSL
+
+#include "sampling.glsl"
+
+// Unpolarised Fresnel reflectance of a dielectric interface, n_i on the incident side, n_t
+// beyond; cos_i > 0. Returns 1 for total internal reflection; cos_t receives the refracted
+// cosine.
+float fresnel_dielectric(float cos_i, float n_i, float n_t, out float cos_t) {
+    float eta = n_i / n_t;
+    float sin2_t = eta * eta * max(0.0, 1.0 - cos_i * cos_i);
+    cos_t = 0.0;
+    if (sin2_t >= 1.0) return 1.0;
+    cos_t = sqrt(1.0 - sin2_t);
+    float rs = (n_i * cos_i - n_t * cos_t) / (n_i * cos_i + n_t * cos_t);
+    float rp = (n_t * cos_i - n_i * cos_t) / (n_t * cos_i + n_i * cos_t);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+const uint LOBE_DIFFUSE = 0u;
+const uint LOBE_METAL = 1u;
+const uint LOBE_GLASS = 2u;
+
+uint choose_lobe(Material m, float u) {
+    if (HAS_GLASS && u < m.transmission) return LOBE_GLASS;
+    if (HAS_METAL) {
+        // Reuse u rescaled to [0,1) within the non-glass part.
+        float v = HAS_GLASS ? (u - m.transmission) / max(1.0 - m.transmission, 1e-8) : u;
+        if (v < m.metallic) return LOBE_METAL;
+    }
+    return LOBE_DIFFUSE;
+}
+
+// Fuzzy specular direction: normalize(r + roughness * ball); returns false when the
+// perturbation leaves the hemisphere about `side` it must stay in.
+bool fuzz(vec3 r, float roughness, vec3 side, inout Sampler s, out vec3 dir) {
+    dir = r;
+    if (roughness > 0.0) {
+        vec2 u = next_2d(s);
+        float w = next_1d(s);
+        dir = normalize(r + roughness * uniform_ball(u, w));
+    }
+    return dot(dir, side) > 0.0;
+}
+
+// Metal: wo is the incoming ray direction, ns the shading normal facing it, ng the geometric
+// normal facing it.
+bool scatter_metal(Material m, vec3 wo, vec3 ns, vec3 ng, inout Sampler s, out vec3 dir,
+                   out vec3 weight) {
+    weight = m.base_color.rgb;
+    return fuzz(reflect(wo, ns), m.roughness, ng, s, dir);
+}
+
+// Glass: `entering` says the ray arrives from outside (the geometric normal's side).
+bool scatter_glass(Material m, vec3 wo, vec3 ns, vec3 ng, bool entering, inout Sampler s,
+                   out vec3 dir, out vec3 weight) {
+    float n_i = entering ? 1.0 : m.ior;
+    float n_t = entering ? m.ior : 1.0;
+    float cos_i = clamp(-dot(wo, ns), 0.0, 1.0);
+    float cos_t;
+    float f = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
+    if (next_1d(s) < f) {
+        weight = vec3(1.0);
+        return fuzz(reflect(wo, ns), m.roughness, ng, s, dir);
+    }
+    float eta = n_i / n_t;
+    vec3 t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
+    weight = m.base_color.rgb * (eta * eta);
+    return fuzz(t, m.roughness, -ng, s, dir);
+}
+
+#endif

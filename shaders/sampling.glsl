@@ -1,0 +1,249 @@
+// sampling.glsl — every sampler of drt. A Sampler hands out the dimensions of one sample
+// (pixel position, lens, time, light, BSDF, ...) in a fixed order; what it returns is a pure
+// function of (pixel, sample index, dimension, seed).
+//  - random:   independent uniform numbers (Shirley 10.11.1, "random sampling");
+//  - regular:  pixel positions on the n x n grid ((p + 0.5)/n, (q + 0.5)/n); other dimensions
+//              stratified as for jittered, so only the pixel pattern differs;
+//  - jittered: every 2D dimension pair is stratified into strata_x x strata_y cells, one
+//              uniform point per cell (Shirley 10.11.1). The cell of sample s is a per-pixel,
+//              per-dimension random permutation of s (Kensler, "Correlated Multi-Jittered
+//              Sampling", 2013), so frames that add a few samples at a time still visit each
+//              cell once per `strata` samples, and the light / lens / time cells are shuffled
+//              relative to the pixel cells (the course notes' warning about correlation).
+//  - sobol:    Owen-scrambled Sobol (0,2)-sequence per dimension pair, index shuffled per
+//              pixel and pair (Burley, "Practical Hash-based Owen Scrambling", JCGT 2020).
+// Warps and geometric samplers (disk, ball, hemisphere, triangle, cone) follow at the end.
+#ifndef DRT_SAMPLING_GLSL
+#define DRT_SAMPLING_GLSL
+
+#include "rng.glsl"
+
+#ifndef PI
+#define PI 3.14159265358979323846
+#endif
+
+// The including file defines SAMPLER (a specialization constant, one of SAMPLER_*).
+struct Sampler {
+    uint pixel;    // linear pixel index
+    uint index;    // sample index s within the pixel
+    uint dim;      // next dimension (each 1D or 2D request consumes one)
+    uint seed;
+    uint strata;   // samples per stratification epoch = strata_x * strata_y
+    uint strata_x;
+    uint strata_y;
+};
+
+Sampler make_sampler(uint pixel, uint index, uint seed, uint strata, uint strata_x, uint strata_y) {
+    return Sampler(pixel, index, 0u, seed, strata, strata_x, strata_y);
+}
+
+// Kensler 2013, listing 3: a hashed bijection of [0, l) selected by p. Cycle-walks inside the
+// next power of two, so it terminates.
+uint permute(uint i, uint l, uint p) {
+    if (l <= 1u) return 0u;
+    uint w = l - 1u;
+    w |= w >> 1u;
+    w |= w >> 2u;
+    w |= w >> 4u;
+    w |= w >> 8u;
+    w |= w >> 16u;
+    do {
+        i ^= p;
+        i *= 0xe170893du;
+        i ^= p >> 16u;
+        i ^= (i & w) >> 4u;
+        i ^= p >> 8u;
+        i *= 0x0929eb3fu;
+        i ^= p >> 23u;
+        i ^= (i & w) >> 1u;
+        i *= 1u | p >> 27u;
+        i *= 0x6935fa69u;
+        i ^= (i & w) >> 11u;
+        i *= 0x74dcb303u;
+        i ^= (i & w) >> 2u;
+        i *= 0x9e501cc3u;
+        i ^= (i & w) >> 2u;
+        i *= 0xc860a3dfu;
+        i &= w;
+        i ^= i >> 5u;
+    } while (i >= l);
+    return (i + p) % l;
+}
+
+vec2 random_2d(Sampler s) { return uint_to_unit(pcg4d(uvec4(s.pixel, s.index, s.dim, s.seed)).xy); }
+
+// The jittered cell of sample s in dimension pair `dim`: samples are grouped in epochs of
+// `strata`; within an epoch the cells are visited in a permuted order.
+uint stratum(Sampler s) {
+    uint epoch = s.index / s.strata;
+    uint key = hash4(s.pixel, s.dim, s.seed, epoch ^ 0x5bd1e995u);
+    return permute(s.index % s.strata, s.strata, key);
+}
+
+vec2 jittered_2d(Sampler s) {
+    uint cell = stratum(s);
+    uvec2 c = uvec2(cell % s.strata_x, cell / s.strata_x);
+    return (vec2(c) + random_2d(s)) / vec2(s.strata_x, s.strata_y);
+}
+
+// 1D stratified: `strata` intervals, one sample in each per epoch.
+float jittered_1d(Sampler s) { return (float(stratum(s)) + random_2d(s).x) / float(s.strata); }
+
+vec2 regular_2d(Sampler s) {
+    uint cell = s.index % s.strata; // the grid in order: the same points every epoch
+    uvec2 c = uvec2(cell % s.strata_x, cell / s.strata_x);
+    return (vec2(c) + 0.5) / vec2(s.strata_x, s.strata_y);
+}
+
+// ---- Owen-scrambled Sobol (Burley 2020) ----------------------------------------------------
+
+// Second Sobol dimension: direction numbers of the primitive polynomial x + 1 (v_k = 2^(31-k)
+// combined by the recurrence m_k = 2 m_{k-1} xor m_{k-1}, i.e. the Pascal matrix mod 2).
+uint sobol_dim1(uint index) {
+    uint v = 1u << 31u;
+    uint result = 0u;
+    for (uint i = index; i != 0u; i >>= 1u) {
+        if ((i & 1u) != 0u) result ^= v;
+        v ^= v >> 1u;
+    }
+    return result;
+}
+
+// Laine-Karras style hash that mixes only towards higher bits; on bit-reversed values it is an
+// Owen scramble (Burley 2020, section 3, improved constants from his listing).
+uint laine_karras_permutation(uint x, uint seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+uint nested_uniform_scramble(uint x, uint seed) {
+    x = bitfieldReverse(x);
+    x = laine_karras_permutation(x, seed);
+    return bitfieldReverse(x);
+}
+
+vec2 sobol_2d(Sampler s) {
+    uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
+    uint shuffled = nested_uniform_scramble(s.index, key);
+    uint x = bitfieldReverse(shuffled); // dimension 0 is the van der Corput sequence
+    uint y = sobol_dim1(shuffled);
+    x = nested_uniform_scramble(x, hash4(key, 1u, 0u, 0u));
+    y = nested_uniform_scramble(y, hash4(key, 2u, 0u, 0u));
+    return uint_to_unit(uvec2(x, y));
+}
+
+// The next 2D sample of a dimension that is stratified with the pixel sampler.
+vec2 next_2d(inout Sampler s) {
+    vec2 u;
+    if (SAMPLER == SAMPLER_RANDOM) {
+        u = random_2d(s);
+    } else if (SAMPLER == SAMPLER_SOBOL) {
+        u = sobol_2d(s);
+    } else {
+        u = jittered_2d(s);
+    }
+    s.dim++;
+    return u;
+}
+
+// The pixel position within the pixel, in [0, 1)^2: the one dimension where regular differs.
+vec2 next_pixel_2d(inout Sampler s) {
+    if (SAMPLER == SAMPLER_REGULAR) {
+        vec2 u = regular_2d(s);
+        s.dim++;
+        return u;
+    }
+    return next_2d(s);
+}
+
+// The next 1D sample (time, lobe choice, roulette): stratified in `strata` intervals for
+// jittered and regular, the first Sobol dimension for sobol.
+float next_1d(inout Sampler s) {
+    float u;
+    if (SAMPLER == SAMPLER_RANDOM) {
+        u = random_2d(s).x;
+    } else if (SAMPLER == SAMPLER_SOBOL) {
+        u = sobol_2d(s).x;
+    } else {
+        u = jittered_1d(s);
+    }
+    s.dim++;
+    return u;
+}
+
+// ---- Warps ---------------------------------------------------------------------------------
+
+// Concentric map of the unit square to the unit disk (Shirley & Chiu 1997; Suffern 6.5).
+vec2 concentric_disk(vec2 u) {
+    vec2 o = 2.0 * u - 1.0;
+    if (o.x == 0.0 && o.y == 0.0) return vec2(0.0);
+    float r, theta;
+    if (abs(o.x) > abs(o.y)) {
+        r = o.x;
+        theta = (PI / 4.0) * (o.y / o.x);
+    } else {
+        r = o.y;
+        theta = (PI / 2.0) - (PI / 4.0) * (o.x / o.y);
+    }
+    return r * vec2(cos(theta), sin(theta));
+}
+
+// Uniform point in the unit ball from 3 numbers: direction uniform on the sphere, radius
+// u^(1/3) (the ball's volume grows as r^3).
+vec3 uniform_ball(vec2 u, float w) {
+    float z = 1.0 - 2.0 * u.x;
+    float r = sqrt(max(0.0, 1.0 - z * z));
+    float phi = 2.0 * PI * u.y;
+    return pow(w, 1.0 / 3.0) * vec3(r * cos(phi), r * sin(phi), z);
+}
+
+// Orthonormal basis around unit n (Duff et al., "Building an Orthonormal Basis, Revisited",
+// JCGT 2017).
+void onb(vec3 n, out vec3 t, out vec3 b) {
+    float sgn = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (sgn + n.z);
+    float c = n.x * n.y * a;
+    t = vec3(1.0 + sgn * n.x * n.x * a, sgn * c, -sgn * n.x);
+    b = vec3(c, sgn + n.y * n.y * a, -n.y);
+}
+
+// Cosine-weighted direction about n (Malley's method: disk point lifted to the hemisphere);
+// pdf = cos(theta) / pi.
+vec3 cosine_hemisphere(vec3 n, vec2 u) {
+    vec2 d = concentric_disk(u);
+    float z = sqrt(max(0.0, 1.0 - dot(d, d)));
+    vec3 t, b;
+    onb(n, t, b);
+    return normalize(d.x * t + d.y * b + z * n);
+}
+
+// Uniform point on a triangle as barycentrics (b1, b2) (pbrt-v3 13.6.5): b0 = 1 - b1 - b2.
+vec2 uniform_triangle(vec2 u) {
+    float su = sqrt(u.x);
+    return vec2(1.0 - su, u.y * su);
+}
+
+// Uniform direction in the cone of half-angle acos(cos_max) about axis (pbrt-v3 13.6.4);
+// pdf = 1 / (2 pi (1 - cos_max)).
+vec3 uniform_cone(vec3 axis, float cos_max, vec2 u) {
+    float cos_t = (1.0 - u.x) + u.x * cos_max;
+    float sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
+    float phi = 2.0 * PI * u.y;
+    vec3 t, b;
+    onb(axis, t, b);
+    return normalize(sin_t * cos(phi) * t + sin_t * sin(phi) * b + cos_t * axis);
+}
+
+// Uniform direction on the unit sphere.
+vec3 uniform_sphere(vec2 u) {
+    float z = 1.0 - 2.0 * u.x;
+    float r = sqrt(max(0.0, 1.0 - z * z));
+    float phi = 2.0 * PI * u.y;
+    return vec3(r * cos(phi), r * sin(phi), z);
+}
+
+#endif
