@@ -93,15 +93,18 @@ bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min
     return false;
 }
 
-// Slab test (Kay & Kajiya); inv_dir has no zero-division NaNs (see safe_inverse).
+// Slab test (Kay & Kajiya) made conservative: t_far grows by 1 + 2 gamma(3) (Ize, "Robust BVH
+// Ray Traversal", JCGT 2013) so that rounding never culls a box whose contents the watertight
+// triangle test would hit, e.g. a ray through the shared edge of two leaves' triangles.
+// inv_dir has no zero-division NaNs (see safe_inverse). Returns the entry t, or 1e30.
 float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
     vec3 t0 = (lo - org) * inv_dir;
     vec3 t1 = (hi - org) * inv_dir;
     vec3 tn = min(t0, t1);
     vec3 tf = max(t0, t1);
     float t_near = max(max(tn.x, tn.y), max(tn.z, 0.0));
-    float t_far = min(min(tf.x, tf.y), min(tf.z, t_max));
-    return t_near <= t_far ? t_near : 1e30;
+    float t_far = min(min(tf.x, tf.y), tf.z) * 1.0000004;
+    return t_near <= min(t_far, t_max) ? t_near : 1e30;
 }
 
 // 1/d with zero components replaced by a huge finite value of the right sign, so that

@@ -1,0 +1,67 @@
+// test_layout.h — the case and result structs of the shader unit tests, shared by the test
+// kernels (tests/shaders/*.comp) and their C++ drivers, like shaders/layout.h for the renderer.
+#ifndef DRT_TEST_LAYOUT_H
+#define DRT_TEST_LAYOUT_H
+
+#include "layout.h"
+
+#ifdef __cplusplus
+namespace drt::gpu {
+using uvec4 = glm::uvec4;
+#endif
+
+// intersect.comp: one ray against one primitive.
+DRT_CONST uint CASE_TRIANGLE = 0;
+DRT_CONST uint CASE_SPHERE = 1;
+struct IntersectCase {
+    vec4 origin;
+    vec4 dir;
+    vec4 p0; // triangle vertex 0, or sphere centre (xyz) and radius (w)
+    vec4 p1;
+    vec4 p2;
+    uint kind;
+    float t_min;
+    float t_max;
+    uint pad;
+};
+struct IntersectResult {
+    uint hit;
+    float t;
+    float b1;
+    float b2;
+};
+
+// traverse.comp: one ray through the BVH, and through every primitive by brute force.
+struct TraverseCase {
+    vec4 origin; // w: t_max
+    vec4 dir;
+};
+struct TraverseResult {
+    uint bvh_prim; // NONE on a miss
+    float bvh_t;
+    uint brute_prim;
+    float brute_t;
+    uint occluded; // any-hit traversal's answer
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// sampling.comp: the 2D sample of (pixel, index, dim) from the sampler of the SAMPLER constant.
+struct SampleCase {
+    uint pixel;
+    uint index;
+    uint dim;
+    uint kind; // 0: next_pixel_2d, 1: next_2d, 2: next_1d, 3: raw random_2d
+};
+struct SampleResult {
+    vec4 value; // xy: the sample; zw unused
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(IntersectCase) == 96);
+static_assert(sizeof(TraverseResult) == 32);
+} // namespace drt::gpu
+#endif
+
+#endif

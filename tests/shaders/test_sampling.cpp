@@ -1,0 +1,183 @@
+// Shader unit tests of shaders/rng.glsl and shaders/sampling.glsl: uniformity (chi-square),
+// independence between dimensions, jittered stratification (exactly one sample per stratum,
+// also over several epochs and in every dimension), the regular grid, and the (0,2)-net
+// property of the Owen-scrambled Sobol points.
+#include "harness.h"
+#include "test_layout.h"
+
+#include "sampling_spv.h"
+
+#include <cmath>
+#include <set>
+
+namespace drt::test {
+namespace {
+
+struct Samples {
+    std::vector<glm::vec2> v;
+};
+
+// Runs cases with the given sampler and strata (spp).
+std::vector<glm::vec2> sample(uint32_t sampler, uint32_t spp, const std::vector<gpu::SampleCase>& cases,
+                              uint32_t seed = 0) {
+    gpu::SceneGlobals g{};
+    g.strata = spp;
+    strata_grid(spp, g.strata_x, g.strata_y);
+    g.seed = seed;
+    FlatScene empty = flatten(Scene{});
+    auto res = run_cases<gpu::SampleResult>(DRT_SPIRV(sampling_spv), cases, cases.size(), &empty, g,
+                                            {0u, sampler});
+    std::vector<glm::vec2> out;
+    for (auto& r : res) out.push_back(glm::vec2(r.value));
+    return out;
+}
+
+// Chi-square statistic of counts against a uniform expectation.
+double chi_square(const std::vector<int>& counts, double expected) {
+    double x = 0;
+    for (int c : counts) x += (c - expected) * (c - expected) / expected;
+    return x;
+}
+
+TEST(ShaderSampling, RandomIsUniform) {
+    // 100,000 values in 100 bins: chi-square with 99 degrees of freedom has mean 99 and standard
+    // deviation 14; 148 is its 99.99th percentile (Wilson-Hilferty). The hash is fixed, so this
+    // is deterministic: it fails only if the generator is biased.
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t i = 0; i < 100000; ++i) cases.push_back({i / 100, i % 100, 7, 3});
+    auto v = sample(gpu::SAMPLER_RANDOM, 1, cases);
+    std::vector<int> bx(100), by(100);
+    for (auto& p : v) {
+        ASSERT_GE(p.x, 0.0f);
+        ASSERT_LT(p.x, 1.0f);
+        bx[int(p.x * 100)]++;
+        by[int(p.y * 100)]++;
+    }
+    EXPECT_LT(chi_square(bx, 1000.0), 148.0);
+    EXPECT_LT(chi_square(by, 1000.0), 148.0);
+}
+
+TEST(ShaderSampling, DimensionsAreIndependent) {
+    // The same (pixel, sample) in dimensions d and d + 1: the joint 10 x 10 histogram must be
+    // uniform (chi-square, 99 dof, 99.99th percentile 148) and the correlation near zero
+    // (n = 100,000: the standard deviation of r is 1/sqrt(n) = 0.003; 0.015 is 5 sigma).
+    const int n = 100000;
+    std::vector<gpu::SampleCase> cases;
+    for (int i = 0; i < n; ++i) {
+        cases.push_back({uint32_t(i / 64), uint32_t(i % 64), 2, 3});
+        cases.push_back({uint32_t(i / 64), uint32_t(i % 64), 3, 3});
+    }
+    auto v = sample(gpu::SAMPLER_RANDOM, 1, cases);
+    std::vector<int> joint(100);
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    for (int i = 0; i < n; ++i) {
+        double x = v[2 * i].x, y = v[2 * i + 1].x;
+        joint[int(x * 10) * 10 + int(y * 10)]++;
+        sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+    }
+    double cov = sxy / n - sx / n * sy / n;
+    double r = cov / std::sqrt((sxx / n - sx * sx / n / n) * (syy / n - sy * sy / n / n));
+    EXPECT_LT(chi_square(joint, n / 100.0), 148.0);
+    EXPECT_LT(std::abs(r), 0.015);
+}
+
+TEST(ShaderSampling, JitteredPutsOneSampleInEachStratumEveryEpoch) {
+    const uint32_t spp = 16; // 4 x 4 strata
+    for (uint32_t dim : {0u, 1u, 5u}) {
+        std::vector<gpu::SampleCase> cases;
+        for (uint32_t pixel = 0; pixel < 20; ++pixel)
+            for (uint32_t s = 0; s < 3 * spp; ++s) cases.push_back({pixel, s, dim, 1});
+        auto v = sample(gpu::SAMPLER_JITTERED, spp, cases);
+        for (uint32_t pixel = 0; pixel < 20; ++pixel)
+            for (uint32_t epoch = 0; epoch < 3; ++epoch) {
+                std::set<int> cells;
+                for (uint32_t s = 0; s < spp; ++s) {
+                    glm::vec2 p = v[pixel * 3 * spp + epoch * spp + s];
+                    cells.insert(int(p.x * 4) + 4 * int(p.y * 4));
+                }
+                EXPECT_EQ(cells.size(), spp) << "pixel " << pixel << " epoch " << epoch;
+            }
+    }
+}
+
+TEST(ShaderSampling, JitteredShufflesStrataBetweenDimensions) {
+    // The notes' warning: the top-left pixel sample must not always pair with the top-left
+    // light sample. Count samples whose stratum is the same in dimensions 0 and 1: a random
+    // pairing matches 1/16 of the time, an unshuffled one always.
+    const uint32_t spp = 16;
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t pixel = 0; pixel < 64; ++pixel)
+        for (uint32_t s = 0; s < spp; ++s) {
+            cases.push_back({pixel, s, 0, 1});
+            cases.push_back({pixel, s, 1, 1});
+        }
+    auto v = sample(gpu::SAMPLER_JITTERED, spp, cases);
+    int same = 0;
+    for (size_t i = 0; i < v.size(); i += 2) {
+        auto cell = [](glm::vec2 p) { return int(p.x * 4) + 4 * int(p.y * 4); };
+        same += cell(v[i]) == cell(v[i + 1]);
+    }
+    EXPECT_LT(same, 64 * 16 / 4); // expected 64; far below "always" (1024)
+}
+
+TEST(ShaderSampling, JitteredOneDimensionalIsStratified) {
+    const uint32_t spp = 12;
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t s = 0; s < spp; ++s) cases.push_back({9, s, 4, 2});
+    auto v = sample(gpu::SAMPLER_JITTERED, spp, cases);
+    std::set<int> cells;
+    for (auto& p : v) cells.insert(int(p.x * spp));
+    EXPECT_EQ(cells.size(), spp);
+}
+
+TEST(ShaderSampling, RegularIsTheCentredGrid) {
+    const uint32_t n = 3;
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t s = 0; s < n * n; ++s) cases.push_back({5, s, 0, 0});
+    auto v = sample(gpu::SAMPLER_REGULAR, n * n, cases);
+    std::set<std::pair<float, float>> got, want;
+    for (auto& p : v) got.insert({p.x, p.y});
+    for (uint32_t q = 0; q < n; ++q)
+        for (uint32_t p = 0; p < n; ++p) want.insert({(p + 0.5f) / n, (q + 0.5f) / n});
+    EXPECT_EQ(got, want);
+}
+
+TEST(ShaderSampling, SobolPrefixesAreZeroTwoNets) {
+    // A (0,2)-net in base 2 (Niederreiter): for every k-bit split a + b = k, each of the 2^k
+    // elementary intervals [i/2^a, (i+1)/2^a) x [j/2^b, (j+1)/2^b) holds exactly one of the
+    // first 2^k points. Owen scrambling and the index shuffle preserve this (Burley 2020).
+    for (uint32_t k : {4u, 6u, 8u}) {
+        uint32_t n = 1u << k;
+        for (uint32_t pixel : {0u, 17u}) {
+            for (uint32_t dim : {0u, 3u}) {
+                std::vector<gpu::SampleCase> cases;
+                for (uint32_t s = 0; s < n; ++s) cases.push_back({pixel, s, dim, 1});
+                auto v = sample(gpu::SAMPLER_SOBOL, 1, cases);
+                for (uint32_t a = 0; a <= k; ++a) {
+                    std::vector<int> count(n);
+                    for (auto& p : v) {
+                        uint32_t i = uint32_t(p.x * float(1u << a));
+                        uint32_t j = uint32_t(p.y * float(1u << (k - a)));
+                        count[i * (1u << (k - a)) + j]++;
+                    }
+                    for (int c : count) ASSERT_EQ(c, 1) << "k " << k << " a " << a;
+                }
+            }
+        }
+    }
+}
+
+TEST(ShaderSampling, SamplesArePureFunctionsOfPixelIndexAndDimension) {
+    // The same case twice, in different positions of the dispatch, gives the same value.
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t i = 0; i < 256; ++i) cases.push_back({i % 7, i, i % 5, 1});
+    std::vector<gpu::SampleCase> reversed(cases.rbegin(), cases.rend());
+    for (uint32_t sampler : {gpu::SAMPLER_RANDOM, gpu::SAMPLER_JITTERED, gpu::SAMPLER_SOBOL}) {
+        auto a = sample(sampler, 16, cases);
+        auto b = sample(sampler, 16, reversed);
+        for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[a.size() - 1 - i]);
+    }
+}
+
+} // namespace
+} // namespace drt::test
