@@ -1,0 +1,185 @@
+// Image tests: whole renders of small analytic scenes, in process on the Vulkan device, each
+// compared with a value derived by hand (the derivation is in the comment above it).
+#include "image_io.h"
+#include "render.h"
+#include "shaders/harness.h"
+
+#include <cmath>
+#include <glm/gtc/constants.hpp>
+
+namespace drt::test {
+namespace {
+
+Image render(const Scene& scene, RenderSettings settings, uint32_t frames = 1) {
+    FlatScene flat = flatten(scene);
+    Renderer r(context(), flat, make_globals(scene, flat, settings), settings.sampler);
+    for (uint32_t f = 0; f < frames; ++f) r.render(settings.spp / frames);
+    EXPECT_EQ(r.samples_done(), settings.spp);
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+    return Image{settings.width, settings.height, r.image()};
+}
+
+glm::vec3 pixel(const Image& im, uint32_t x, uint32_t y) {
+    const float* p = &im.rgba[4 * (size_t(y) * im.width + x)];
+    return {p[0], p[1], p[2]};
+}
+
+void expect_finite(const Image& im) {
+    for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
+}
+
+// A camera at `eye` looking down -Z with the given vertical field of view.
+Camera camera_at(glm::vec3 eye, float yfov) {
+    Camera c;
+    c.position = eye;
+    c.yfov = yfov;
+    return c;
+}
+
+Triangle tri(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
+    Triangle t;
+    t.p[0] = a, t.p[1] = b, t.p[2] = c;
+    glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    t.n[0] = t.n[1] = t.n[2] = n;
+    t.material = material;
+    return t;
+}
+
+// A parallelogram corner + s a + t b, front along a x b.
+void quad(Scene& s, glm::vec3 corner, glm::vec3 a, glm::vec3 b, uint32_t material) {
+    s.triangles.push_back(tri(corner, corner + a, corner + a + b, material));
+    s.triangles.push_back(tri(corner, corner + a + b, corner + b, material));
+}
+
+TEST(Images, WhiteFurnaceDiffuseSphereShowsItsAlbedo) {
+    // A convex diffuse sphere of albedo a under uniform background radiance 1: every path
+    // leaves after its first bounce and each cosine-sampled sample carries exactly a * 1, so
+    // the pixels the sphere covers are a (pbrt's furnace argument), to float rounding, and the
+    // background pixels are 1.
+    Scene s;
+    Material m;
+    m.base_color = glm::vec3(0.5f, 0.7f, 0.9f);
+    s.materials.push_back(m);
+    s.spheres.push_back({glm::vec3(0, 0, -3), 1.0f, 0, 0});
+    s.background = glm::vec3(1.0f);
+    s.camera = camera_at(glm::vec3(0), 0.9f);
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    rs.spp = 16;
+    Image im = render(s, rs);
+    expect_finite(im);
+    glm::vec3 centre = pixel(im, 16, 16);
+    EXPECT_NEAR(centre.x, 0.5f, 1e-5f);
+    EXPECT_NEAR(centre.y, 0.7f, 1e-5f);
+    EXPECT_NEAR(centre.z, 0.9f, 1e-5f);
+    glm::vec3 corner = pixel(im, 0, 0);
+    EXPECT_NEAR(corner.x, 1.0f, 1e-6f);
+    // Every pixel lies between the albedo and the background.
+    for (uint32_t y = 0; y < 32; ++y)
+        for (uint32_t x = 0; x < 32; ++x) {
+            glm::vec3 p = pixel(im, x, y);
+            EXPECT_GE(p.x, 0.5f - 1e-5f);
+            EXPECT_LE(p.x, 1.0f + 1e-5f);
+        }
+}
+
+TEST(Images, EmitterSeenDirectlyShowsItsRadiance) {
+    // A black emissive quad filling the view: each camera ray sees Le, and the quad's black
+    // albedo scatters nothing, so every pixel is Le exactly.
+    Scene s;
+    Material m;
+    m.base_color = glm::vec3(0.0f);
+    m.emission = glm::vec3(2.0f, 3.0f, 4.0f);
+    s.materials.push_back(m);
+    quad(s, glm::vec3(-10, -10, -2), glm::vec3(20, 0, 0), glm::vec3(0, 20, 0), 0);
+    s.camera = camera_at(glm::vec3(0), 0.8f);
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 4;
+    for (uint32_t bounces : {0u, 1u, 8u}) {
+        rs.max_bounces = bounces;
+        Image im = render(s, rs);
+        for (uint32_t y = 0; y < 16; ++y)
+            for (uint32_t x = 0; x < 16; ++x) EXPECT_EQ(pixel(im, x, y), m.emission);
+    }
+}
+
+TEST(Images, BackFaceOfASingleSidedEmitterIsDark) {
+    // The same quad turned away (its counter-clockwise front faces -Z, away from the camera):
+    // a triangle emits from its front only, so the pixels are 0; double-sided, they are Le.
+    Scene s;
+    Material m;
+    m.base_color = glm::vec3(0.0f);
+    m.emission = glm::vec3(1.0f);
+    s.materials.push_back(m);
+    quad(s, glm::vec3(-10, -10, -2), glm::vec3(0, 20, 0), glm::vec3(20, 0, 0), 0);
+    s.camera = camera_at(glm::vec3(0), 0.8f);
+    RenderSettings rs;
+    rs.width = rs.height = 8;
+    rs.spp = 1;
+    EXPECT_EQ(pixel(render(s, rs), 4, 4), glm::vec3(0.0f));
+    s.materials[0].double_sided = true;
+    EXPECT_EQ(pixel(render(s, rs), 4, 4), glm::vec3(1.0f));
+}
+
+TEST(Images, PointLightOnADiffusePlaneFollowsTheInverseSquareLaw) {
+    // A point light of intensity I at height h above a Lambertian plane of albedo a: directly
+    // below it the irradiance is E = I / h^2 and the radiance L = a / pi * E (DESIGN.md:
+    // intensity is radiant intensity, W/sr). The camera looks straight down at that point;
+    // with max_bounces 1 nothing else contributes, and there is no noise (one light, no area).
+    Scene s;
+    Material m;
+    m.base_color = glm::vec3(0.6f);
+    s.materials.push_back(m);
+    quad(s, glm::vec3(-50, 0, 50), glm::vec3(100, 0, 0), glm::vec3(0, 0, -100), 0);
+    PunctualLight l;
+    l.kind = PunctualKind::Point;
+    l.position = glm::vec3(0, 2, 0);
+    l.intensity = glm::vec3(10.0f);
+    s.punctual_lights.push_back(l);
+    s.camera = camera_at(glm::vec3(0, 5, 0), 0.05f);
+    s.camera.forward = glm::vec3(0, -1, 0);
+    s.camera.up = glm::vec3(0, 0, -1);
+    s.camera.right = glm::vec3(1, 0, 0);
+    RenderSettings rs;
+    rs.width = rs.height = 9;
+    rs.spp = 4;
+    rs.max_bounces = 1;
+    Image im = render(s, rs);
+    float expected = 0.6f / glm::pi<float>() * 10.0f / 4.0f;
+    EXPECT_NEAR(pixel(im, 4, 4).x, expected, 1e-3f * expected);
+}
+
+TEST(Images, FrameSplitDoesNotChangeTheImage) {
+    // Sample s of pixel p is a pure function of (p, s, seed): 16 spp in one pass or in 16
+    // frames of one differ only by float summation order.
+    Scene s;
+    Material wall, light;
+    wall.base_color = glm::vec3(0.7f, 0.5f, 0.3f);
+    light.emission = glm::vec3(4.0f);
+    s.materials = {wall, light};
+    quad(s, glm::vec3(-2, -1, 2), glm::vec3(4, 0, 0), glm::vec3(0, 0, -6), 0);
+    quad(s, glm::vec3(-0.5f, 1.5f, -2.5f), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), 1);
+    s.spheres.push_back({glm::vec3(0, -0.3f, -3), 0.7f, 0, 0});
+    s.camera = camera_at(glm::vec3(0, 0, 1), 0.9f);
+    RenderSettings rs;
+    rs.width = rs.height = 24;
+    rs.spp = 16;
+    for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_RANDOM, gpu::SAMPLER_SOBOL}) {
+        rs.sampler = sampler;
+        Image one = render(s, rs, 1);
+        Image many = render(s, rs, 16);
+        expect_finite(one);
+        double max_diff = 0, total = 0;
+        for (size_t i = 0; i < one.rgba.size(); ++i) {
+            max_diff = std::max(max_diff, double(std::abs(one.rgba[i] - many.rgba[i])) /
+                                              (std::abs(one.rgba[i]) + 1e-3));
+            total += one.rgba[i];
+        }
+        EXPECT_LT(max_diff, 1e-5) << "sampler " << sampler;
+        EXPECT_GT(total, 0.0);
+    }
+}
+
+} // namespace
+} // namespace drt::test
