@@ -17,7 +17,8 @@ namespace {
 // percent of a full SAH sweep, so more than 64 only costs time.
 constexpr int kMaxBins = 64;
 // Upper bound on options.max_leaf, and so on any leaf (see build_bvh in bvh.h): the GPU tests a
-// leaf's primitives one after another, and more than this per leaf is never worth it.
+// leaf's primitives one after another, so a huge max_leaf would trade a few nodes for long
+// serial loops; the fixed cap is also a bound that callers and tests can rely on.
 constexpr int kMaxLeafLimit = 64;
 // Wald's k1 = bins * (1 - eps) / extent: the eps keeps the largest centroid inside the last bin
 // despite rounding (the bin index is clamped as well, so this only has to be small).
@@ -42,7 +43,7 @@ glm::vec3 centre(const Ref& r) { return 0.5f * (r.lo + r.hi); }
 struct Bounds {
     Aabb box;
     Aabb cbox;
-    [[gnu::always_inline]] void add(const Ref& r) {
+    void add(const Ref& r) {
         box.lo = glm::min(box.lo, r.lo);
         box.hi = glm::max(box.hi, r.hi);
         cbox.grow(centre(r));
@@ -58,6 +59,12 @@ Bounds bounds_of(const Ref* refs, uint32_t count) {
 // Bin of centroid coordinate c; both the binning and the partition call this, so they agree.
 int bin_index(float c, float cmin, float k, int bins) {
     return std::min(static_cast<int>((c - cmin) * k), bins - 1);
+}
+
+// Aabb::area() without its emptiness test, for boxes known to be non-empty.
+float surface_area(glm::vec3 lo, glm::vec3 hi) {
+    glm::vec3 e = hi - lo;
+    return 2.0f * (e.x * e.y + e.y * e.z + e.z * e.x);
 }
 
 // ceil(log2(n)) for n >= 1: the most levels below a node of n primitives that median splits need.
@@ -106,26 +113,31 @@ SahSplit find_sah_split(const Ref* refs, uint32_t count, const Aabb& cbox, int b
     SahSplit best;
     for (int a = 0; a < 3; ++a) {
         if (k[a] == 0.0f) continue;
-        // Left sweep: area and count of bins [0, i], for the plane after bin i.
+        // Left sweep: area and count of bins [0, i], for the plane after bin i. Empty bins hold
+        // an empty box, so growing by them is a no-op; planes with an empty side are skipped
+        // before their (meaningless) area is used, so the sweep needs no emptiness tests.
         std::array<float, kMaxBins> left_area;
         std::array<uint32_t, kMaxBins> left_count;
-        Aabb acc;
+        glm::vec3 lo(1e30f), hi(-1e30f);
         uint32_t n = 0;
         for (int i = 0; i < bins - 1; ++i) {
-            if (bin[a][i].count > 0) acc.grow(Aabb{bin[a][i].lo, bin[a][i].hi});
+            lo = glm::min(lo, bin[a][i].lo);
+            hi = glm::max(hi, bin[a][i].hi);
             n += bin[a][i].count;
-            left_area[i] = acc.area();
+            left_area[i] = surface_area(lo, hi);
             left_count[i] = n;
         }
         // Right sweep, pricing each plane as it goes.
-        acc = Aabb{};
+        lo = glm::vec3(1e30f);
+        hi = glm::vec3(-1e30f);
         n = 0;
         for (int i = bins - 1; i > 0; --i) {
-            if (bin[a][i].count > 0) acc.grow(Aabb{bin[a][i].lo, bin[a][i].hi});
+            lo = glm::min(lo, bin[a][i].lo);
+            hi = glm::max(hi, bin[a][i].hi);
             n += bin[a][i].count;
             if (n == 0 || left_count[i - 1] == 0) continue;
             float cost = left_area[i - 1] * static_cast<float>(left_count[i - 1]) +
-                         acc.area() * static_cast<float>(n);
+                         surface_area(lo, hi) * static_cast<float>(n);
             if (!best.valid || cost < best.cost) best = {true, a, i, cost};
         }
     }
@@ -211,7 +223,7 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
             SahSplit s;
             if (t.count == 2) {
                 // Every plane between two distinct centroids yields the same two children, so
-                // price that split directly; a third of all inner nodes are pairs like this.
+                // price that split directly; a third or more of all inner nodes are such pairs.
                 s.valid = cbox.lo != cbox.hi;
                 s.cost = Aabb{r[0].lo, r[0].hi}.area() + Aabb{r[1].lo, r[1].hi}.area();
             } else {
