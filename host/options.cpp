@@ -54,7 +54,7 @@ static float parse_float(const std::string& option, const std::string& value, fl
 
 Options parse_options(int argc, char** argv) {
     Options o;
-    if (argc < 2) throw Error("no command given\n" + usage());
+    if (argc < 2) throw Error("no command given: drt render|view|info SCENE.gltf ... (drt --help for usage)");
     o.command = argv[1];
     if (o.command == "-h" || o.command == "--help" || o.command == "help") {
         o.command = "help";
@@ -102,7 +102,7 @@ Options parse_options(int argc, char** argv) {
             throw Error("unexpected argument '" + a + "' (one scene at a time)");
         }
     }
-    if (o.scene.empty()) throw Error("no scene given\n" + usage());
+    if (o.scene.empty()) throw Error("no scene given (drt --help for usage)");
     if (o.command == "render" && o.out.empty()) throw Error("render needs --out IMAGE.exr");
     if (o.sampler == gpu::SAMPLER_REGULAR) {
         uint32_t n = static_cast<uint32_t>(std::lround(std::sqrt(double(o.spp))));

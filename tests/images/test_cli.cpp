@@ -1,0 +1,179 @@
+// CLI tests: build/drt as a user runs it. Every valid sample file renders (validation on, exit
+// 0, an EXR of the right size); every invalid one, bad option and missing file is refused with
+// exit code != 0, exactly one line on stderr, and no EXR left under the requested name.
+#include "image_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
+
+namespace drt::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+    int code;
+    std::string err;
+};
+
+std::string scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("drt_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+CliRun drt(const std::string& args) {
+    std::string err = scratch("stderr.txt");
+    std::string cmd = std::string(DRT_BINARY) + " " + args + " 2>" + err + " >/dev/null";
+    int status = std::system(cmd.c_str());
+    std::ifstream f(err);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, ss.str()};
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+void expect_refused(const std::string& args, const std::string& out) {
+    fs::remove(out);
+    CliRun r = drt(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_NE(r.code, 128) << "crashed: " << args;
+    EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("drt: error: ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "partial output left by " << args;
+}
+
+const std::string data = std::string(DRT_TEST_DATA) + "/gltf/";
+
+class ValidSample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ValidSample, Renders) {
+    std::string out = scratch(fs::path(GetParam()).stem().string() + ".exr");
+    fs::remove(out);
+    CliRun r = drt("render " + data + "valid/" + GetParam() +
+                " --validate --spp 2 --width 24 --height 16 --out " + out);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
+    ASSERT_TRUE(fs::exists(out));
+    Image im = read_exr(out);
+    EXPECT_EQ(im.width, 24u);
+    EXPECT_EQ(im.height, 16u);
+    for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Khronos, ValidSample,
+    ::testing::Values("Triangle.gltf", "TriangleWithoutIndices.gltf", "SimpleMeshes.gltf",
+                      "Box.gltf", "BoxVertexColors.gltf", "AnimatedTriangle.gltf",
+                      "BoxAnimated.gltf", "Cameras.gltf", "BoxTextured.gltf", "SimpleSkin.gltf",
+                      "SimpleMorph.gltf", "SimpleSparseAccessor.gltf",
+                      // The validator calls these two only warnings: they render.
+                      "../invalid/accessor_unknown_type.gltf",
+                      "../invalid/mesh_primitive_no_position.gltf"),
+    [](const auto& info) {
+        std::string n = fs::path(info.param).stem().string();
+        for (char& c : n)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return n;
+    });
+
+TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
+    std::string out = scratch("textured.exr");
+    CliRun r = drt("render " + data + "valid/BoxTextured.gltf --spp 1 --width 8 --out " + out);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("drt: warning:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("textur"), std::string::npos) << r.err;
+}
+
+class InvalidSample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(InvalidSample, IsRefusedCleanly) {
+    std::string out = scratch("invalid.exr");
+    expect_refused("render " + data + "invalid/" + GetParam() + " --spp 1 --width 8 --out " + out,
+                   out);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    KhronosValidator, InvalidSample,
+    ::testing::Values(
+        "KHR_lights_punctual_light_spot_invalid_angles.gltf",
+        "accessor_byteoffset_no_bufferview.gltf", "accessor_empty_object.gltf",
+        "asset_1_0_version.gltf", "asset_empty.gltf", "asset_invalid_version.gltf",
+        "buffer_empty_object.gltf", "buffer_invalid_object.gltf", "buffer_invalid_uri_data.gltf",
+        "buffer_invalid_uri_data_bytelength.gltf", "buffer_invalid_uri_data_mime.gltf",
+        "buffer_view_empty_object.gltf", "buffer_view_invalid_length.gltf",
+        "buffer_view_invalid_stride_too_big.gltf", "buffer_view_invalid_stride_wrong_target.gltf",
+        "buffer_view_unresolved_buffer.gltf", "buffer_zero_bytelength.gltf",
+        "gltf_invalid_extensions_arrays.gltf", "gltf_undefined_used_extensions.gltf",
+        "image_invalid_data_uri.gltf", "mesh_indices_invalid_format.gltf",
+        "mesh_position_accessor_invalid_format.gltf", "mesh_unresolved_indices.gltf",
+        "node_node_loop.gltf", "node_node_loop_scene.gltf", "node_node_parent_override.gltf",
+        "node_unresolved_child_node.gltf", "node_unresolved_mesh.gltf"),
+    [](const auto& info) {
+        std::string n = fs::path(info.param).stem().string();
+        for (char& c : n)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return n;
+    });
+
+TEST(Cli, BadInputIsRefusedWithOneLine) {
+    std::string out = scratch("bad.exr");
+    std::string ok = data + "valid/Triangle.gltf";
+    std::string tail = " --out " + out;
+    expect_refused("render /nonexistent/scene.gltf" + tail, out);
+    expect_refused("render " + std::string(DRT_TEST_DATA) + "/gltf/SOURCES.md" + tail, out);
+    expect_refused("render " + data + "drt/malformed.gltf" + tail, out);
+    expect_refused("render " + data + "drt/nan_position.gltf" + tail, out);
+    expect_refused("render " + data + "drt/index_out_of_range.gltf" + tail, out);
+    expect_refused("render " + ok + " --spp 0" + tail, out);
+    expect_refused("render " + ok + " --spp many" + tail, out);
+    expect_refused("render " + ok + " --spp -4" + tail, out);
+    expect_refused("render " + ok + " --spp 2000000" + tail, out);
+    expect_refused("render " + ok + " --width 0" + tail, out);
+    expect_refused("render " + ok + " --height 99999" + tail, out);
+    expect_refused("render " + ok + " --sampler fancy" + tail, out);
+    expect_refused("render " + ok + " --sampler regular --spp 8" + tail, out);
+    expect_refused("render " + ok + " --max-bounces 100000" + tail, out);
+    expect_refused("render " + ok + " --camera nosuchcamera" + tail, out);
+    expect_refused("render " + ok + " --device nosuchdevice" + tail, out);
+    expect_refused("render " + ok + " --frobnicate" + tail, out);
+    expect_refused("render " + ok, out); // no --out
+    expect_refused("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");
+    expect_refused("paint " + ok + tail, out);
+    expect_refused("", out);
+}
+
+TEST(Cli, StatsJsonHasTheContractFields) {
+    std::string out = scratch("stats.exr"), stats = scratch("stats.json");
+    CliRun r = drt("render " + data + "valid/Box.gltf --spp 4 --width 16 --height 8 --out " + out +
+                " --stats " + stats);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream f(stats);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    std::string j = ss.str();
+    for (const char* key : {"\"width\": 16", "\"height\": 8", "\"spp\": 4", "\"sampler\": \"jittered\"",
+                            "\"seconds_render\"", "\"seconds_total\"", "\"primary_rays\": 512",
+                            "\"rays_total\"", "\"device\""})
+        EXPECT_NE(j.find(key), std::string::npos) << key << " missing in " << j;
+}
+
+TEST(Cli, InfoDescribesTheScene) {
+    CliRun r = drt("info " + data + "valid/Box.gltf");
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+} // namespace
+} // namespace drt::test
