@@ -43,7 +43,8 @@ glm::vec4 sample_channel(const Channel& c, float t) {
     if (c.path == ChannelPath::Rotation) {
         const glm::vec4& a = c.values[k];
         const glm::vec4& b = c.values[k1];
-        glm::quat q = slerp_shortest(glm::quat(a.w, a.x, a.y, a.z), glm::quat(b.w, b.x, b.y, b.z), u);
+        glm::quat q =
+            slerp_shortest(glm::quat(a.w, a.x, a.y, a.z), glm::quat(b.w, b.x, b.y, b.z), u);
         return glm::vec4(q.x, q.y, q.z, q.w);
     }
     return glm::mix(c.values[k], c.values[k1], u);
@@ -56,8 +57,12 @@ std::vector<glm::mat4> pose_local(const Rig& rig, float t) {
         glm::vec4 v = sample_channel(c, t);
         NodeRest& n = posed[c.node];
         switch (c.path) {
-        case ChannelPath::Translation: n.translation = glm::vec3(v); break;
-        case ChannelPath::Scale: n.scale = glm::vec3(v); break;
+        case ChannelPath::Translation:
+            n.translation = glm::vec3(v);
+            break;
+        case ChannelPath::Scale:
+            n.scale = glm::vec3(v);
+            break;
         case ChannelPath::Rotation: {
             glm::quat q(v.w, v.x, v.y, v.z);
             float len = glm::length(q);

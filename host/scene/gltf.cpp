@@ -35,7 +35,8 @@ constexpr uint64_t kMaxTriangles = 1ull << 26;
 constexpr uint64_t kMaxBufferBytes = 128ull << 20;
 constexpr uint64_t kGpuTriangleBytes = 48;
 constexpr uint64_t kGpuSphereBytes = 32;
-constexpr uint64_t kMaxSceneTriangles = std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
+constexpr uint64_t kMaxSceneTriangles =
+    std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
 // An accessor without a bufferView is all zeros, so its count is backed by no data at all.
 constexpr uint64_t kMaxUnbackedAccessorBytes = 1ull << 30;
 
@@ -47,7 +48,9 @@ const std::set<std::string> kImplementedExtensions = {
 constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125,
               kFloat = 5126;
 
-[[noreturn]] void fail(const std::string& what) { throw Error(what); }
+[[noreturn]] void fail(const std::string& what) {
+    throw Error(what);
+}
 
 // tinygltf and nlohmann report several lines; the CLI prints one.
 std::string one_line(const std::string& s) {
@@ -76,19 +79,26 @@ struct Warnings {
     }
 };
 
-std::string str(size_t i) { return std::to_string(i); }
+std::string str(size_t i) {
+    return std::to_string(i);
+}
 
 std::string label(const char* kind, const std::string& name, size_t i) {
-    return name.empty() ? std::string(kind) + " " + str(i)
-                        : std::string(kind) + " '" + name + "'";
+    return name.empty() ? std::string(kind) + " " + str(i) : std::string(kind) + " '" + name + "'";
 }
-std::string node_label(const Model& m, size_t i) { return label("node", m.nodes[i].name, i); }
+std::string node_label(const Model& m, size_t i) {
+    return label("node", m.nodes[i].name, i);
+}
 std::string mesh_label(const Model& m, size_t i, size_t p) {
     return label("mesh", m.meshes[i].name, i) + " primitive " + str(p);
 }
 
-bool finite(double v) { return std::isfinite(v); }
-bool all_finite(const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), finite); }
+bool finite(double v) {
+    return std::isfinite(v);
+}
+bool all_finite(const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), finite);
+}
 bool all_finite(const glm::mat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -120,7 +130,8 @@ uint32_t le32(const unsigned char* p) {
     return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
 void put_le32(std::vector<unsigned char>& out, uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+    for (int i = 0; i < 4; ++i)
+        out.push_back(static_cast<unsigned char>(v >> (8 * i)));
 }
 
 bool is_glb(const std::vector<unsigned char>& bytes) {
@@ -149,7 +160,8 @@ GlbJson glb_json_chunk(const std::vector<unsigned char>& bytes) {
 // chunks after it copied unchanged.
 std::vector<unsigned char> rebuild_glb(const std::vector<unsigned char>& bytes, GlbJson old,
                                        std::string json) {
-    while (json.size() % 4) json += ' ';
+    while (json.size() % 4)
+        json += ' ';
     size_t rest = old.offset + old.length;
     size_t total = 20 + json.size() + (le32(&bytes[8]) - rest);
     if (total >= (1ull << 32)) fail("file larger than 4 GiB");
@@ -178,7 +190,8 @@ bool precheck_json(nlohmann::json& doc, std::set<int>& unknown_type_accessors) {
     const std::string v = version->get<std::string>();
     size_t dot = v.find('.');
     auto digits = [](const std::string& s) {
-        return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+        return !s.empty() &&
+               std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
     };
     if (dot == std::string::npos || !digits(v.substr(0, dot)) || !digits(v.substr(dot + 1)))
         fail("asset.version \"" + v + "\" is not MAJOR.MINOR");
@@ -202,7 +215,8 @@ bool precheck_json(nlohmann::json& doc, std::set<int>& unknown_type_accessors) {
             if (a.contains("byteOffset") && !a.contains("bufferView"))
                 fail("accessors[" + str(i) + "]: byteOffset without bufferView");
             auto type = a.find("type");
-            if (type != a.end() && type->is_string() && !kAccessorTypes.count(type->get<std::string>())) {
+            if (type != a.end() && type->is_string() &&
+                !kAccessorTypes.count(type->get<std::string>())) {
                 *type = "SCALAR";
                 unknown_type_accessors.insert(int(i));
                 changed = true;
@@ -227,7 +241,8 @@ Model parse_model(const std::string& path, std::set<int>& unknown_type_accessors
 
     std::string text(reinterpret_cast<const char*>(bytes.data()) + chunk.offset, chunk.length);
     // GLB writers pad the JSON chunk; some pad with NULs, which JSON does not allow.
-    while (!text.empty() && (text.back() == '\0' || text.back() == ' ')) text.pop_back();
+    while (!text.empty() && (text.back() == '\0' || text.back() == ' '))
+        text.pop_back();
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);
@@ -262,12 +277,16 @@ Model parse_model(const std::string& path, std::set<int>& unknown_type_accessors
 size_t component_size(int type) {
     switch (type) {
     case kByte:
-    case kUByte: return 1;
+    case kUByte:
+        return 1;
     case kShort:
-    case kUShort: return 2;
+    case kUShort:
+        return 2;
     case kUInt:
-    case kFloat: return 4;
-    default: return 0;
+    case kFloat:
+        return 4;
+    default:
+        return 0;
     }
 }
 
@@ -280,8 +299,10 @@ int component_count(int type) {
 uint64_t element_size(const tinygltf::Accessor& a) {
     uint64_t cs = component_size(a.componentType);
     int n = component_count(a.type);
-    int columns = a.type == TINYGLTF_TYPE_MAT2 ? 2 : a.type == TINYGLTF_TYPE_MAT3 ? 3
-                : a.type == TINYGLTF_TYPE_MAT4 ? 4 : 0;
+    int columns = a.type == TINYGLTF_TYPE_MAT2   ? 2
+                  : a.type == TINYGLTF_TYPE_MAT3 ? 3
+                  : a.type == TINYGLTF_TYPE_MAT4 ? 4
+                                                 : 0;
     if (columns > 0 && cs < 4) return uint64_t(columns) * ((uint64_t(columns) * cs + 3) / 4 * 4);
     return cs * uint64_t(n);
 }
@@ -353,7 +374,8 @@ void validate_accessor(const Model& m, size_t i) {
     if (a.sparse.isSparse) {
         const auto& s = a.sparse;
         if (s.count < 1 || uint64_t(s.count) > a.count)
-            fail(where + ": sparse count " + std::to_string(s.count) + " is not 1.." + str(a.count));
+            fail(where + ": sparse count " + std::to_string(s.count) + " is not 1.." +
+                 str(a.count));
         const int ic = s.indices.componentType;
         if (ic != kUByte && ic != kUShort && ic != kUInt)
             fail(where + ": sparse indices must be unsigned byte, short or int");
@@ -377,7 +399,8 @@ float read_component(const unsigned char* p, int type, bool normalized) {
         std::memcpy(&f, p, 4);
         return f;
     }
-    case kUByte: return normalized ? float(p[0]) / 255.0f : float(p[0]);
+    case kUByte:
+        return normalized ? float(p[0]) / 255.0f : float(p[0]);
     case kByte: {
         float v = float(static_cast<int8_t>(p[0]));
         return normalized ? std::max(v / 127.0f, -1.0f) : v;
@@ -397,7 +420,8 @@ float read_component(const unsigned char* p, int type, bool normalized) {
         std::memcpy(&u, p, 4);
         return float(u);
     }
-    default: return 0.0f;
+    default:
+        return 0.0f;
     }
 }
 
@@ -443,13 +467,15 @@ std::vector<float> read_floats(const Model& m, size_t i) {
         const auto& v = m.bufferViews[size_t(a.bufferView)];
         const size_t stride = v.byteStride != 0 ? v.byteStride : n * cs;
         const unsigned char* base = view_data(m, a.bufferView, a.byteOffset);
-        for (size_t r = 0; r < a.count; ++r) fill(base + r * stride, r);
+        for (size_t r = 0; r < a.count; ++r)
+            fill(base + r * stride, r);
     }
     if (a.sparse.isSparse) {
         std::vector<uint32_t> rows = sparse_indices(m, i);
         const auto& s = a.sparse.values;
         const unsigned char* base = view_data(m, s.bufferView, size_t(s.byteOffset));
-        for (size_t k = 0; k < rows.size(); ++k) fill(base + k * n * cs, rows[k]);
+        for (size_t k = 0; k < rows.size(); ++k)
+            fill(base + k * n * cs, rows[k]);
     }
     return out;
 }
@@ -463,13 +489,15 @@ std::vector<uint32_t> read_uints(const Model& m, size_t i) {
         const auto& v = m.bufferViews[size_t(a.bufferView)];
         const size_t stride = v.byteStride != 0 ? v.byteStride : cs;
         const unsigned char* base = view_data(m, a.bufferView, a.byteOffset);
-        for (size_t r = 0; r < a.count; ++r) out[r] = read_index(base + r * stride, a.componentType);
+        for (size_t r = 0; r < a.count; ++r)
+            out[r] = read_index(base + r * stride, a.componentType);
     }
     if (a.sparse.isSparse) {
         std::vector<uint32_t> rows = sparse_indices(m, i);
-        const unsigned char* base = view_data(m, a.sparse.values.bufferView,
-                                              size_t(a.sparse.values.byteOffset));
-        for (size_t k = 0; k < rows.size(); ++k) out[rows[k]] = read_index(base + k * cs, a.componentType);
+        const unsigned char* base =
+            view_data(m, a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset));
+        for (size_t k = 0; k < rows.size(); ++k)
+            out[rows[k]] = read_index(base + k * cs, a.componentType);
     }
     return out;
 }
@@ -536,14 +564,18 @@ NodeRest node_rest(const Model& m, size_t i) {
     if (!n.matrix.empty()) {
         r.has_matrix = true;
         for (int c = 0; c < 4; ++c)
-            for (int k = 0; k < 4; ++k) r.matrix[c][k] = float(n.matrix[size_t(c * 4 + k)]);
+            for (int k = 0; k < 4; ++k)
+                r.matrix[c][k] = float(n.matrix[size_t(c * 4 + k)]);
     }
-    if (!n.translation.empty()) r.translation = glm::vec3(n.translation[0], n.translation[1], n.translation[2]);
+    if (!n.translation.empty())
+        r.translation = glm::vec3(n.translation[0], n.translation[1], n.translation[2]);
     if (!n.scale.empty()) r.scale = glm::vec3(n.scale[0], n.scale[1], n.scale[2]);
     if (!n.rotation.empty()) {
-        glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+        glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]),
+                    float(n.rotation[2]));
         float len = glm::length(q);
-        if (!(len > 0.0f) || !std::isfinite(len)) fail(where + ": rotation is not a unit quaternion");
+        if (!(len > 0.0f) || !std::isfinite(len))
+            fail(where + ": rotation is not a unit quaternion");
         r.rotation = q / len;
     }
     return r;
@@ -564,7 +596,8 @@ std::vector<int32_t> validate_nodes(const Model& m) {
             fail(where + ": skin " + std::to_string(node.skin) + " does not exist");
         node_light(m, i);
         for (int c : node.children) {
-            if (c < 0 || size_t(c) >= n) fail(where + ": child node " + std::to_string(c) + " does not exist");
+            if (c < 0 || size_t(c) >= n)
+                fail(where + ": child node " + std::to_string(c) + " does not exist");
             if (size_t(c) == i) fail(where + " is its own child (a loop in the node hierarchy)");
             if (parent[size_t(c)] >= 0)
                 fail(node_label(m, size_t(c)) + " has two parents (" +
@@ -581,7 +614,8 @@ std::vector<int32_t> validate_nodes(const Model& m) {
         size_t i = stack.back();
         stack.pop_back();
         reached[i] = 1;
-        for (int c : m.nodes[i].children) stack.push_back(size_t(c));
+        for (int c : m.nodes[i].children)
+            stack.push_back(size_t(c));
     }
     for (size_t i = 0; i < n; ++i)
         if (!reached[i]) fail(node_label(m, i) + " is part of a loop in the node hierarchy");
@@ -601,7 +635,8 @@ int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<
                 fail(where + ": node " + std::to_string(r) + " does not exist");
             if (parent[size_t(r)] >= 0)
                 fail(where + " lists " + node_label(m, size_t(r)) + ", which is not a root node");
-            if (!seen.insert(r).second) fail(where + " lists " + node_label(m, size_t(r)) + " twice");
+            if (!seen.insert(r).second)
+                fail(where + " lists " + node_label(m, size_t(r)) + " twice");
         }
     }
     if (m.scenes.empty()) {
@@ -623,7 +658,8 @@ std::vector<size_t> traverse(const Model& m, const std::vector<int>& roots) {
         stack.pop_back();
         order.push_back(i);
         const auto& ch = m.nodes[i].children;
-        for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(size_t(*it));
+        for (auto it = ch.rbegin(); it != ch.rend(); ++it)
+            stack.push_back(size_t(*it));
     }
     return order;
 }
@@ -638,12 +674,16 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
     Channel c;
     c.node = uint32_t(ch.target_node);
     c.path = ch.target_path == "translation" ? ChannelPath::Translation
-           : ch.target_path == "rotation"    ? ChannelPath::Rotation
+             : ch.target_path == "rotation"  ? ChannelPath::Rotation
                                              : ChannelPath::Scale;
-    if (s.interpolation == "LINEAR") c.interpolation = Interpolation::Linear;
-    else if (s.interpolation == "STEP") c.interpolation = Interpolation::Step;
-    else if (s.interpolation == "CUBICSPLINE") c.interpolation = Interpolation::CubicSpline;
-    else fail(where + ": unknown interpolation \"" + s.interpolation + "\"");
+    if (s.interpolation == "LINEAR")
+        c.interpolation = Interpolation::Linear;
+    else if (s.interpolation == "STEP")
+        c.interpolation = Interpolation::Step;
+    else if (s.interpolation == "CUBICSPLINE")
+        c.interpolation = Interpolation::CubicSpline;
+    else
+        fail(where + ": unknown interpolation \"" + s.interpolation + "\"");
     if (rest[c.node].has_matrix)
         fail(node_label(m, c.node) + " is animated but has a matrix (glTF requires TRS)");
 
@@ -657,10 +697,10 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
 
     const auto& out = accessor_ref(m, s.output, unknown, where + " sampler output");
     const bool rotation = c.path == ChannelPath::Rotation;
-    const bool format_ok =
-        rotation ? out.type == TINYGLTF_TYPE_VEC4 &&
-                       (out.componentType == kFloat || (out.normalized && out.componentType != kUInt))
-                 : out.type == TINYGLTF_TYPE_VEC3 && out.componentType == kFloat;
+    const bool format_ok = rotation ? out.type == TINYGLTF_TYPE_VEC4 &&
+                                          (out.componentType == kFloat ||
+                                           (out.normalized && out.componentType != kUInt))
+                                    : out.type == TINYGLTF_TYPE_VEC3 && out.componentType == kFloat;
     if (!format_ok)
         fail(where + ": " + ch.target_path + " output must be " +
              (rotation ? "VEC4 FLOAT or normalized integers" : "VEC3 FLOAT"));
@@ -690,7 +730,8 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
               Scene& scene, Warnings& warnings) {
     Rig rig;
     rig.parent = parent;
-    for (size_t i = 0; i < m.nodes.size(); ++i) rig.rest.push_back(node_rest(m, i));
+    for (size_t i = 0; i < m.nodes.size(); ++i)
+        rig.rest.push_back(node_rest(m, i));
     std::set<uint32_t> moved;
     for (size_t ai = 0; ai < m.animations.size(); ++ai) {
         bool moves = false;
@@ -748,8 +789,9 @@ Material convert_material(const Model& m, size_t i, Warnings& warnings) {
     if (!all_finite(out.emission)) fail(where + ": emission overflows");
 
     const Value* transmission = extension(g.extensions, "KHR_materials_transmission", where);
-    out.transmission = unit_factor(opt_number(transmission, "transmissionFactor", where).value_or(0.0),
-                                   where, "transmissionFactor");
+    out.transmission =
+        unit_factor(opt_number(transmission, "transmissionFactor", where).value_or(0.0), where,
+                    "transmissionFactor");
     const Value* ior = extension(g.extensions, "KHR_materials_ior", where);
     double eta = opt_number(ior, "ior", where).value_or(1.5);
     if (eta < 1.0) fail(where + ": ior must be >= 1");
@@ -772,12 +814,14 @@ struct PrimitivePlan {
 };
 
 PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::set<int>& unknown,
-                             Warnings& warnings, size_t& skipped_lines, size_t& skipped_no_position) {
+                             Warnings& warnings, size_t& skipped_lines,
+                             size_t& skipped_no_position) {
     const tinygltf::Primitive& p = m.meshes[mi].primitives[pi];
     const std::string where = mesh_label(m, mi, pi);
     PrimitivePlan plan;
     plan.mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-    if (plan.mode > TINYGLTF_MODE_TRIANGLE_FAN) fail(where + ": unknown mode " + std::to_string(p.mode));
+    if (plan.mode > TINYGLTF_MODE_TRIANGLE_FAN)
+        fail(where + ": unknown mode " + std::to_string(p.mode));
     for (const auto& [name, index] : p.attributes) {
         const auto& a = accessor_ref(m, index, unknown, where + " attribute " + name);
         if (name == "POSITION" || name == "NORMAL") {
@@ -799,7 +843,8 @@ PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::se
         fail(where + ": material " + std::to_string(p.material) + " does not exist");
     plan.material = uint32_t(p.material + 1);
     uint64_t vertices = plan.position >= 0 ? m.accessors[size_t(plan.position)].count : 0;
-    if (plan.normal >= 0 && plan.position >= 0 && m.accessors[size_t(plan.normal)].count != vertices)
+    if (plan.normal >= 0 && plan.position >= 0 &&
+        m.accessors[size_t(plan.normal)].count != vertices)
         fail(where + ": NORMAL and POSITION have different counts");
     uint64_t n = vertices;
     if (p.indices >= 0 || p.indices < -1) {
@@ -911,7 +956,8 @@ std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std:
     std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
     for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
         meshes[mi].reserve(size_t(mesh_triangles[mi]));
-        for (size_t pi = 0; pi < plans[mi].size(); ++pi) decode_primitive(m, mi, pi, plans[mi][pi], meshes[mi]);
+        for (size_t pi = 0; pi < plans[mi].size(); ++pi)
+            decode_primitive(m, mi, pi, plans[mi][pi], meshes[mi]);
     }
     return meshes;
 }
@@ -985,13 +1031,13 @@ void add_sphere(const Model& m, size_t i, const glm::mat4& world, Scene& scene) 
     float top = std::max({len.x, len.y, len.z});
     const float tol = 1e-4f * top;
     bool uniform = std::abs(len.x - len.y) <= tol && std::abs(len.y - len.z) <= tol &&
-                   std::abs(len.x - len.z) <= tol &&
-                   std::abs(glm::dot(c[0], c[1])) <= tol * top &&
+                   std::abs(len.x - len.z) <= tol && std::abs(glm::dot(c[0], c[1])) <= tol * top &&
                    std::abs(glm::dot(c[1], c[2])) <= tol * top &&
                    std::abs(glm::dot(c[0], c[2])) <= tol * top;
     if (!uniform)
         fail(where + ": a sphere needs a uniform scale, but the node's world scale is (" +
-             std::to_string(len.x) + ", " + std::to_string(len.y) + ", " + std::to_string(len.z) + ")");
+             std::to_string(len.x) + ", " + std::to_string(len.y) + ", " + std::to_string(len.z) +
+             ")");
     sphere.center = glm::vec3(world[3]);
     sphere.radius = float(radius) * (len.x + len.y + len.z) / 3.0f;
     if (!all_finite(sphere.center) || !std::isfinite(sphere.radius))
@@ -1006,7 +1052,8 @@ void validate_cameras(const Model& m) {
         const auto& c = m.cameras[i];
         if (c.type != "perspective") continue;
         const std::string where = label("camera", c.name, i);
-        if (!finite(c.perspective.yfov) || c.perspective.yfov <= 0.0 || c.perspective.yfov >= std::numbers::pi)
+        if (!finite(c.perspective.yfov) || c.perspective.yfov <= 0.0 ||
+            c.perspective.yfov >= std::numbers::pi)
             fail(where + ": yfov must be in (0, pi)");
         if (!finite(c.perspective.aspectRatio) || c.perspective.aspectRatio < 0.0)
             fail(where + ": aspectRatio must be > 0");
@@ -1045,7 +1092,8 @@ int choose_camera(const Model& m, const std::vector<size_t>& order, const std::s
     for (size_t i : cameras)
         if (m.cameras[size_t(m.nodes[i].camera)].name == wanted) return int(i);
     std::string known;
-    for (const auto& n : scene.camera_names) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& n : scene.camera_names)
+        known += (known.empty() ? "" : ", ") + n;
     fail("no perspective camera named '" + wanted + "' (" +
          (known.empty() ? std::string("the scene has none") : "cameras: " + known) + ")");
 }
@@ -1059,7 +1107,8 @@ void read_lens(const Model& m, size_t node, Camera& cam) {
     const double aperture = opt_number(drt, "apertureRadius", where).value_or(0.0);
     if (aperture < 0.0) fail(where + ": apertureRadius must be >= 0");
     std::optional<double> focus = opt_number(drt, "focusDistance", where);
-    if (aperture > 0.0 && !focus) fail(where + ": focusDistance is required when apertureRadius > 0");
+    if (aperture > 0.0 && !focus)
+        fail(where + ": focusDistance is required when apertureRadius > 0");
     if (focus && *focus <= 0.0) fail(where + ": focusDistance must be > 0");
     const double open = opt_number(drt, "shutterOpen", where).value_or(0.0);
     // A missing shutterClose means an instantaneous shutter at shutterOpen.
@@ -1100,7 +1149,8 @@ void frame_bounds(Scene& scene) {
     cam.aspect = 0.0f;
     glm::vec3 centre(0.0f);
     float r = 1.0f;
-    const bool empty = scene.bounds_lo.x > scene.bounds_hi.x || scene.bounds_lo.y > scene.bounds_hi.y ||
+    const bool empty = scene.bounds_lo.x > scene.bounds_hi.x ||
+                       scene.bounds_lo.y > scene.bounds_hi.y ||
                        scene.bounds_lo.z > scene.bounds_hi.z;
     if (!empty) {
         centre = 0.5f * (scene.bounds_lo + scene.bounds_hi);
@@ -1126,7 +1176,8 @@ void validate_lights(const Model& m, Warnings& warnings) {
             const double inner = l.spot.innerConeAngle, outer = l.spot.outerConeAngle;
             if (!finite(inner) || inner < 0.0) fail(where + ": innerConeAngle must be >= 0");
             if (!finite(outer) || outer <= inner || outer > std::numbers::pi / 2.0)
-                fail(where + ": outerConeAngle must be greater than innerConeAngle and at most pi/2");
+                fail(where +
+                     ": outerConeAngle must be greater than innerConeAngle and at most pi/2");
         }
         if (l.range != 0.0) warnings.add("light range ignored");
     }
@@ -1138,16 +1189,18 @@ PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
     PunctualLight out;
     out.name = l.name;
     out.kind = l.type == "spot"          ? PunctualKind::Spot
-             : l.type == "directional" ? PunctualKind::Directional
+               : l.type == "directional" ? PunctualKind::Directional
                                          : PunctualKind::Point;
-    glm::vec3 color = l.color.empty() ? glm::vec3(1.0f) : glm::vec3(l.color[0], l.color[1], l.color[2]);
+    glm::vec3 color =
+        l.color.empty() ? glm::vec3(1.0f) : glm::vec3(l.color[0], l.color[1], l.color[2]);
     out.intensity = color * float(l.intensity);
     out.inner_cone = float(l.spot.innerConeAngle);
     out.outer_cone = float(l.spot.outerConeAngle);
     out.position = glm::vec3(world[3]);
     glm::vec3 d = -glm::vec3(world[2]);
     float len = glm::length(d);
-    if (!(len > 0.0f) || !std::isfinite(len) || !all_finite(out.position) || !all_finite(out.intensity))
+    if (!(len > 0.0f) || !std::isfinite(len) || !all_finite(out.position) ||
+        !all_finite(out.intensity))
         fail(where + ": light node has a degenerate transform");
     out.direction = d / len;
     return out;
@@ -1166,13 +1219,16 @@ glm::vec3 read_background(const Model& m, int s) {
         ok = v.IsNumber() && finite(v.GetNumberAsDouble()) && v.GetNumberAsDouble() >= 0.0;
         if (ok) out[c] = float(v.GetNumberAsDouble());
     }
-    if (!ok || !all_finite(out)) fail(where + ": extras.drt.background must be 3 finite numbers >= 0");
+    if (!ok || !all_finite(out))
+        fail(where + ": extras.drt.background must be 3 finite numbers >= 0");
     return out;
 }
 
 void file_warnings(const Model& m, size_t unknown_types, Warnings& warnings) {
-    if (!m.textures.empty()) warnings.count("textures", m.textures.size(), "ignored");
-    else warnings.count("images", m.images.size(), "ignored");
+    if (!m.textures.empty())
+        warnings.count("textures", m.textures.size(), "ignored");
+    else
+        warnings.count("images", m.images.size(), "ignored");
     warnings.count("skins", m.skins.size(), "ignored");
     warnings.count("accessors of unknown type", unknown_types, "ignored");
     for (const std::string& e : m.extensionsUsed)
@@ -1194,7 +1250,8 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
     file_warnings(m, unknown.size(), warnings);
 
     scene.materials.push_back(Material{}); // drt's default: diffuse grey 0.8
-    for (size_t i = 0; i < m.materials.size(); ++i) scene.materials.push_back(convert_material(m, i, warnings));
+    for (size_t i = 0; i < m.materials.size(); ++i)
+        scene.materials.push_back(convert_material(m, i, warnings));
     const Rig rig = build_rig(m, parent, unknown, scene, warnings);
     const auto meshes = decode_meshes(m, unknown, order, warnings);
     scene.background = read_background(m, scene_index);
@@ -1208,15 +1265,19 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
         const tinygltf::Node& node = m.nodes[i];
         const std::string where = node_label(m, i);
         if (!all_finite(world[i])) fail(where + ": world transform is not finite");
-        if (node.mesh >= 0) instance_mesh(meshes[size_t(node.mesh)], world[i], uint32_t(i), where, scene);
+        if (node.mesh >= 0)
+            instance_mesh(meshes[size_t(node.mesh)], world[i], uint32_t(i), where, scene);
         add_sphere(m, i, world[i], scene);
         int light = node_light(m, i);
-        if (light >= 0) scene.punctual_lights.push_back(convert_light(m, size_t(light), world[i], where));
+        if (light >= 0)
+            scene.punctual_lights.push_back(convert_light(m, size_t(light), world[i], where));
     }
     if (uint64_t(scene.spheres.size()) * kGpuSphereBytes > kMaxBufferBytes)
         fail("scene too large: " + str(scene.spheres.size()) + " spheres");
-    if (cam_node >= 0) camera_frame(world[size_t(cam_node)], node_label(m, size_t(cam_node)), scene.camera);
-    else frame_bounds(scene);
+    if (cam_node >= 0)
+        camera_frame(world[size_t(cam_node)], node_label(m, size_t(cam_node)), scene.camera);
+    else
+        frame_bounds(scene);
     return scene;
 }
 

@@ -17,7 +17,9 @@ namespace {
 
 using drt::Scene;
 
-std::string data(const std::string& rel) { return std::string(DRT_TEST_DATA) + "/gltf/" + rel; }
+std::string data(const std::string& rel) {
+    return std::string(DRT_TEST_DATA) + "/gltf/" + rel;
+}
 
 Scene load(const std::string& rel, const std::string& camera = "") {
     drt::LoadOptions options;
@@ -47,7 +49,7 @@ std::string load_error(const std::string& rel, const std::string& camera = "") {
 #define EXPECT_ERROR_HAS(rel, text)                                                                \
     do {                                                                                           \
         std::string msg_ = load_error(rel);                                                        \
-        EXPECT_NE(msg_.find(text), std::string::npos) << "message: '" << msg_ << "'";             \
+        EXPECT_NE(msg_.find(text), std::string::npos) << "message: '" << msg_ << "'";              \
     } while (0)
 
 bool has_warning(const Scene& s, const std::string& text) {
@@ -79,12 +81,12 @@ TEST(GltfSamples, EveryValidFileLoadsWithItsTriangleCount) {
         const char* file;
         size_t triangles;
     } cases[] = {
-        {"Triangle.gltf", 1},          {"TriangleWithoutIndices.gltf", 1},
-        {"SimpleMeshes.gltf", 2},      {"Box.gltf", 12},
-        {"BoxVertexColors.gltf", 12},  {"AnimatedTriangle.gltf", 1},
+        {"Triangle.gltf", 1},           {"TriangleWithoutIndices.gltf", 1},
+        {"SimpleMeshes.gltf", 2},       {"Box.gltf", 12},
+        {"BoxVertexColors.gltf", 12},   {"AnimatedTriangle.gltf", 1},
         {"BoxAnimated.gltf", 62 + 192}, {"Cameras.gltf", 2},
-        {"BoxTextured.gltf", 12},      {"SimpleSkin.gltf", 8},
-        {"SimpleMorph.gltf", 1},       {"SimpleSparseAccessor.gltf", 12},
+        {"BoxTextured.gltf", 12},       {"SimpleSkin.gltf", 8},
+        {"SimpleMorph.gltf", 1},        {"SimpleSparseAccessor.gltf", 12},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.file);
@@ -95,7 +97,8 @@ TEST(GltfSamples, EveryValidFileLoadsWithItsTriangleCount) {
         ASSERT_FALSE(s.materials.empty());
         std::set<std::string> unique(s.warnings.begin(), s.warnings.end());
         EXPECT_EQ(unique.size(), s.warnings.size()) << "duplicate warnings";
-        for (const auto& t : s.triangles) EXPECT_LT(t.material, s.materials.size());
+        for (const auto& t : s.triangles)
+            EXPECT_LT(t.material, s.materials.size());
         EXPECT_LE(s.bounds_lo.x, s.bounds_hi.x);
     }
 }
@@ -109,7 +112,8 @@ TEST(GltfSamples, TriangleHasFaceNormalsDefaultMaterialAndBlackBackground) {
     expect_vec(t.p[0], {0, 0, 0});
     expect_vec(t.p[1], {1, 0, 0});
     expect_vec(t.p[2], {0, 1, 0});
-    for (const auto& n : t.n) expect_vec(n, {0, 0, 1});
+    for (const auto& n : t.n)
+        expect_vec(n, {0, 0, 1});
     ASSERT_EQ(s.materials.size(), 1u);
     expect_vec(s.materials[0].base_color, glm::vec3(0.8f));
     EXPECT_EQ(s.materials[0].metallic, 0.0f);
@@ -124,7 +128,8 @@ TEST(GltfSamples, SimpleMeshesSecondInstanceIsTranslated) {
     EXPECT_TRUE(s.triangles[0].has_normals);
     EXPECT_EQ(s.triangles[0].node, 0u);
     EXPECT_EQ(s.triangles[1].node, 1u);
-    for (int k = 0; k < 3; ++k) expect_vec(s.triangles[1].p[k], s.triangles[0].p[k] + glm::vec3(1, 0, 0));
+    for (int k = 0; k < 3; ++k)
+        expect_vec(s.triangles[1].p[k], s.triangles[0].p[k] + glm::vec3(1, 0, 0));
 }
 
 TEST(GltfSamples, BoxZUpMatrixIsApplied) {
@@ -137,7 +142,8 @@ TEST(GltfSamples, BoxZUpMatrixIsApplied) {
     expect_vec(t.p[1], {0.5f, 0.5f, 0.5f});
     expect_vec(t.p[2], {-0.5f, 0.5f, -0.5f});
     EXPECT_TRUE(t.has_normals);
-    for (const auto& n : t.n) expect_vec(n, {0, 1, 0});
+    for (const auto& n : t.n)
+        expect_vec(n, {0, 1, 0});
     expect_vec(s.bounds_lo, glm::vec3(-0.5f));
     expect_vec(s.bounds_hi, glm::vec3(0.5f));
     // glTF's own defaults for what the material leaves out: metallic 1, roughness 1.
@@ -188,7 +194,8 @@ TEST(GltfSamples, SparseAccessorValuesAreApplied) {
     EXPECT_EQ(s.bounds_hi.y, 4.0f);
     std::set<std::tuple<float, float, float>> points;
     for (const auto& t : s.triangles)
-        for (const auto& p : t.p) points.insert({p.x, p.y, p.z});
+        for (const auto& p : t.p)
+            points.insert({p.x, p.y, p.z});
     EXPECT_TRUE(points.count({1.0f, 2.0f, 0.0f}));
     EXPECT_TRUE(points.count({3.0f, 3.0f, 0.0f}));
     EXPECT_TRUE(points.count({5.0f, 4.0f, 0.0f}));
@@ -236,8 +243,10 @@ TEST(GltfInvalid, EachFileIsRefusedWithOneLineOrLoadsWhereOnlyWarned) {
     for (const auto& c : cases) {
         SCOPED_TRACE(c.file);
         std::string msg = load_error(std::string("invalid/") + c.file);
-        if (c.loads) EXPECT_EQ(msg, "");
-        else EXPECT_NE(msg, "");
+        if (c.loads)
+            EXPECT_EQ(msg, "");
+        else
+            EXPECT_NE(msg, "");
     }
 }
 
@@ -246,8 +255,10 @@ TEST(GltfInvalid, MessagesNameWhatIsWrong) {
     EXPECT_ERROR_HAS("invalid/node_node_loop.gltf", "loop");
     EXPECT_ERROR_HAS("invalid/node_node_parent_override.gltf", "node 2 has two parents");
     EXPECT_ERROR_HAS("invalid/gltf_undefined_used_extensions.gltf", "_test_extension2");
-    EXPECT_ERROR_HAS("invalid/KHR_lights_punctual_light_spot_invalid_angles.gltf", "outerConeAngle");
-    EXPECT_ERROR_HAS("invalid/mesh_position_accessor_invalid_format.gltf", "POSITION must be VEC3 FLOAT");
+    EXPECT_ERROR_HAS("invalid/KHR_lights_punctual_light_spot_invalid_angles.gltf",
+                     "outerConeAngle");
+    EXPECT_ERROR_HAS("invalid/mesh_position_accessor_invalid_format.gltf",
+                     "POSITION must be VEC3 FLOAT");
     EXPECT_ERROR_HAS("invalid/buffer_view_invalid_length.gltf", "bufferViews[0]");
     EXPECT_ERROR_HAS("invalid/asset_1_0_version.gltf", "1.0");
     EXPECT_ERROR_HAS("invalid/buffer_zero_bytelength.gltf", "uri"); // tinygltf's two lines, joined
@@ -255,7 +266,8 @@ TEST(GltfInvalid, MessagesNameWhatIsWrong) {
 
 TEST(GltfInvalid, WarnedFilesSayWhatWasSkipped) {
     EXPECT_TRUE(has_warning(load("invalid/accessor_unknown_type.gltf"), "unknown type (2)"));
-    EXPECT_TRUE(has_warning(load("invalid/mesh_primitive_no_position.gltf"), "without POSITION (1)"));
+    EXPECT_TRUE(
+        has_warning(load("invalid/mesh_primitive_no_position.gltf"), "without POSITION (1)"));
 }
 
 // ---- Files, containers, limits -----------------------------------------------------------------
@@ -297,7 +309,8 @@ TEST(GltfFiles, TooLargeScenesAreRefusedBeforeDecoding) {
 TEST(GltfGeometry, StripsAndFansBecomeTrianglesLinesAreSkipped) {
     Scene s = load("drt/modes.gltf");
     ASSERT_EQ(s.triangles.size(), 2u + 3u);
-    for (const auto& t : s.triangles) expect_vec(face_normal(t), {0, 0, 1}); // windings agree
+    for (const auto& t : s.triangles)
+        expect_vec(face_normal(t), {0, 0, 1}); // windings agree
     EXPECT_TRUE(has_warning(s, "point and line primitives (2) skipped"));
 }
 
@@ -308,9 +321,11 @@ TEST(GltfGeometry, NormalsUseTheInverseTransposeAndMirrorsKeepTheFront) {
     // scale (-1, 1, 1): the triangle still faces +Z, the normal (h, 0, h) becomes (-h, 0, h).
     const auto& m = s.triangles[0];
     expect_vec(face_normal(m), {0, 0, 1});
-    for (const auto& n : m.n) expect_vec(n, {-h, 0, h});
+    for (const auto& n : m.n)
+        expect_vec(n, {-h, 0, h});
     // scale (2, 1, 1): inverse transpose diag(1/2, 1, 1), so (h, 0, h) -> normalize(1/2, 0, 1).
-    for (const auto& n : s.triangles[1].n) expect_vec(n, glm::normalize(glm::vec3(0.5f, 0, 1)));
+    for (const auto& n : s.triangles[1].n)
+        expect_vec(n, glm::normalize(glm::vec3(0.5f, 0, 1)));
 }
 
 TEST(GltfGeometry, SpheresTakeTheNodeTransformAndMaterial) {
@@ -595,9 +610,9 @@ TEST(GltfAnimation, SceneIsPosedAtTheCamerasShutterOpen) {
     EXPECT_EQ(late.camera.shutter_open, 1.0f);
     EXPECT_EQ(late.camera.shutter_close, 2.0f);
     expect_vec(sphere_of(late, 0)->center, {1, 2, 0});   // LINEAR midpoint of (0,0,0)..(2,4,0)
-    EXPECT_FLOAT_EQ(sphere_of(late, 1)->radius, 3.0f);  // STEP reached its second key
+    EXPECT_FLOAT_EQ(sphere_of(late, 1)->radius, 3.0f);   // STEP reached its second key
     expect_vec(sphere_of(late, 3)->center, {4, -10, 0}); // CUBICSPLINE: its keyframe value
-    expect_vec(late.triangles[0].p[1], {0, 1, -10});    // 90 degrees about +Z
+    expect_vec(late.triangles[0].p[1], {0, 1, -10});     // 90 degrees about +Z
 }
 
 } // namespace
