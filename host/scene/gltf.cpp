@@ -1101,9 +1101,13 @@ int choose_camera(const Model& m, const std::vector<size_t>& order, const std::s
 // Thin lens and shutter from extras.drt of the camera object, else of its node.
 void read_lens(const Model& m, size_t node, Camera& cam) {
     const auto& gc = m.cameras[size_t(m.nodes[node].camera)];
-    const std::string where = label("camera", gc.name, size_t(m.nodes[node].camera));
+    std::string where = label("camera", gc.name, size_t(m.nodes[node].camera));
     const Value* drt = drt_object(gc.extras, where);
-    if (!drt) drt = drt_object(m.nodes[node].extras, node_label(m, node));
+    if (!drt) {
+        // Errors then name the node, whose extras the values came from.
+        where = node_label(m, node);
+        drt = drt_object(m.nodes[node].extras, where);
+    }
     const double aperture = opt_number(drt, "apertureRadius", where).value_or(0.0);
     if (aperture < 0.0) fail(where + ": apertureRadius must be >= 0");
     std::optional<double> focus = opt_number(drt, "focusDistance", where);
