@@ -226,6 +226,14 @@ void Renderer::reset() {
     device_seconds_ = 0.0;
 }
 
+void Renderer::set_globals(const gpu::SceneGlobals& globals) {
+    if (globals.width != globals_.width || globals.height != globals_.height)
+        throw Error("Renderer::set_globals cannot change the image size; make a new Renderer");
+    globals_ = globals;
+    buffers_[gpu::BINDING_GLOBALS].upload(&globals_, sizeof(globals_));
+    reset();
+}
+
 void Renderer::pass(uint32_t first_sample, uint32_t samples) {
     VkCommandBuffer cmd = ctx_.begin_commands();
     // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every

@@ -59,6 +59,8 @@ public:
              uint32_t sampler);
 
     void reset(); // zero the accumulation and the ray counters
+    // New camera, bounces, ... for the same scene and image size (the viewer); resets.
+    void set_globals(const gpu::SceneGlobals& globals);
     // Adds `samples` per pixel, sample indices continuing from samples_done(). Calls
     // `progress` after each submitted pass.
     void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {});
