@@ -46,6 +46,7 @@ endfunction()
 
 set(DRT_SPIRV)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/render.comp)
+drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/display.comp)
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
 
 add_library(drt_core STATIC
@@ -59,7 +60,8 @@ add_library(drt_core STATIC
   host/render.cpp
   host/image_io.cpp
   host/stats.cpp
-  host/cli.cpp)
+  host/cli.cpp
+  host/viewer.cpp)
 add_dependencies(drt_core drt_shaders)
 target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_BINARY_DIR}/spirv)

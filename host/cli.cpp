@@ -5,6 +5,7 @@
 #include "render.h"
 #include "scene/gltf.h"
 #include "stats.h"
+#include "viewer.h"
 #include "vk/context.h"
 
 #include <chrono>
@@ -137,7 +138,7 @@ int run_cli(int argc, char** argv) {
         int rc = 0;
         if (o.command == "render") rc = run_render(o);
         else if (o.command == "info") rc = run_info(o);
-        else throw Error("drt view is not implemented yet; use drt render");
+        else rc = run_view(o);
         if (vk::Context::validation_messages() > 0) {
             std::fprintf(stderr, "drt: error: %d Vulkan validation message(s)\n",
                          vk::Context::validation_messages());
