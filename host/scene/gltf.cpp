@@ -779,8 +779,15 @@ Material convert_material(const Model& m, size_t i, Warnings& warnings) {
     out.metallic = unit_factor(pbr.metallicFactor, where, "metallicFactor");
     out.roughness = unit_factor(pbr.roughnessFactor, where, "roughnessFactor");
     if (g.emissiveFactor.size() != 3) fail(where + ": emissiveFactor needs 3 values");
-    for (int c = 0; c < 3; ++c)
-        out.emission[c] = unit_factor(g.emissiveFactor[size_t(c)], where, "emissiveFactor");
+    // glTF's schema bounds emissiveFactor by 1 (brighter is KHR_materials_emissive_strength's
+    // job), but exporters write larger values; DESIGN.md defines the radiance as the product, so
+    // drt takes them as given and says so.
+    for (int c = 0; c < 3; ++c) {
+        double e = g.emissiveFactor[size_t(c)];
+        if (!finite(e) || e < 0.0) fail(where + ": emissiveFactor must be finite and >= 0");
+        if (e > 1.0) warnings.add("emissiveFactor above 1 used as given");
+        out.emission[c] = float(e);
+    }
 
     const Value* strength = extension(g.extensions, "KHR_materials_emissive_strength", where);
     double s = opt_number(strength, "emissiveStrength", where).value_or(1.0);

@@ -240,9 +240,14 @@ def materials():
     write("materials.gltf", b.finish())
 
     b = Builder()
-    b.doc["materials"] = [{"name": "hot", "emissiveFactor": [2.0, 0.0, 0.0]}]
+    b.doc["materials"] = [{"name": "hot", "emissiveFactor": [-2.0, 0.0, 0.0]}]
     b.scene([])
     write("material_out_of_range.gltf", b.finish())
+
+    b = Builder()
+    b.doc["materials"] = [{"name": "bright", "emissiveFactor": [2.0, 0.5, 0.0]}]
+    b.scene([])
+    write("material_bright.gltf", b.finish())
 
     b = Builder()
     b.scene([], extras={"drt": {"background": [0.1, -0.2, 0.3]}})
