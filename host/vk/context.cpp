@@ -102,6 +102,7 @@ Context::Context(const ContextOptions& options) {
             vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
         check(create(instance, &messenger_info, nullptr, &messenger_), "debug messenger");
     }
+    if (options.make_surface) surface = options.make_surface(instance);
 
     uint32_t count = 0;
     vkEnumeratePhysicalDevices(instance, &count, nullptr);
@@ -125,6 +126,9 @@ Context::Context(const ContextOptions& options) {
         vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, families.data());
         for (uint32_t q = 0; q < nq; ++q) {
             if (!(families[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+            VkBool32 present = VK_TRUE;
+            if (surface) vkGetPhysicalDeviceSurfaceSupportKHR(d, q, surface, &present);
+            if (!present) continue;
             if (device_rank(p.deviceType) > best) {
                 best = device_rank(p.deviceType);
                 physical = d;
@@ -138,7 +142,9 @@ Context::Context(const ContextOptions& options) {
     if (physical == VK_NULL_HANDLE) {
         if (!want.empty())
             throw Error("no Vulkan device matches '" + want + "' (devices: " + names + ")");
-        throw Error("no Vulkan 1.1 device with a compute queue (devices: " + names + ")");
+        throw Error(std::string("no Vulkan 1.1 device with a compute queue") +
+                    (surface ? " that can present to the window" : "") + " (devices: " + names +
+                    ")");
     }
     vkGetPhysicalDeviceMemoryProperties(physical, &memory);
 
@@ -172,6 +178,7 @@ Context::~Context() {
         vkDestroyCommandPool(device, command_pool, nullptr);
         vkDestroyDevice(device, nullptr);
     }
+    if (surface) vkDestroySurfaceKHR(instance, surface, nullptr);
     if (messenger_) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));

@@ -8,6 +8,7 @@
 #include <vulkan/vulkan.h>
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct ContextOptions {
     bool validation = false; // also switched on by DRT_VALIDATION=1
     std::vector<std::string> instance_extensions; // e.g. the window system's, for the viewer
     std::vector<std::string> device_extensions;
+    // The viewer: makes its window's surface once the instance exists. The context then owns
+    // it (destroyed before the instance) and picks only a queue family that can present to it.
+    std::function<VkSurfaceKHR(VkInstance)> make_surface;
 };
 
 class Context {
@@ -39,6 +43,9 @@ public:
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory{};
     bool validation = false;
+    // From ContextOptions::make_surface, else null. The viewer may replace a lost one (it
+    // destroys the old surface first); the context destroys whatever is here at the end.
+    VkSurfaceKHR surface = VK_NULL_HANDLE;
 
     std::string device_name() const { return properties.deviceName; }
     // Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
