@@ -42,6 +42,9 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
+    // The empty tree's root has an inverted box, which the slab test would take for an
+    // infinite one: nothing to hit.
+    if (globals.num_triangles + globals.num_spheres == 0u) return false;
     RayShear sh = make_shear(ray.dir);
     vec3 inv_dir = safe_inverse(ray.dir);
     if (intersect_box(ray.origin, inv_dir, nodes[0].lo, nodes[0].hi, t_max) == 1e30) return false;

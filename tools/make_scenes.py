@@ -38,6 +38,64 @@ def default_scene(path):
     g.write(path)
 
 
+def icosphere(levels):
+    """Unit icosphere: vertices and counter-clockwise outward triangles, 20 * 4^levels."""
+    t = (1.0 + 5 ** 0.5) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t),
+         (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    v = [tuple(c / (1 + t * t) ** 0.5 for c in p) for p in v]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
+         (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
+         (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    for _ in range(levels):
+        mid = {}
+
+        def m(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in mid:
+                p = [(v[a][i] + v[b][i]) / 2 for i in range(3)]
+                n = sum(c * c for c in p) ** 0.5
+                v.append(tuple(c / n for c in p))
+                mid[key] = len(v) - 1
+            return mid[key]
+        nf = []
+        for a, b, c in f:
+            ab, bc, ca = m(a, b), m(b, c), m(c, a)
+            nf += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        f = nf
+    return v, f
+
+
+def bench_scene(path, grid, levels):
+    """A grid x grid array of bumpy icospheres on a floor under an area light: the BVH and
+    traversal benchmark (grid^2 * 20 * 4^levels triangles)."""
+    import math
+    g = Gltf()
+    white = g.material("white", (0.7, 0.7, 0.7))
+    light = g.material("light", emission=(1, 1, 1), strength=8.0)
+    v, f = icosphere(levels)
+    # Deterministic bumps so the surface is not a perfect sphere (uneven triangle sizes).
+    bumpy = [tuple(c * (1 + 0.08 * math.sin(7 * p[0]) * math.cos(9 * p[1] + 3 * p[2]))
+                   for c in p) for p in v]
+    mesh = g.mesh("blob", bumpy, [i for tri in f for i in tri], white)
+    for i in range(grid):
+        for j in range(grid):
+            g.node("blob %d %d" % (i, j), mesh,
+                   translation=[(i - (grid - 1) / 2) * 2.2, 1.0, -(j * 2.2)],
+                   scale=[0.9 + 0.1 * ((i * 7 + j * 3) % 3)] * 3)
+    s = 2.2 * grid
+    g.node("floor", g.quad("floor", [-s, 0, s], [2 * s, 0, 0], [0, 0, -3 * s], white))
+    g.node("light", g.quad("light", [-2, 8, -4], [4, 0, 0], [0, 0, 4], light))
+    g.camera("camera", [0, 4.0, 3.0 + grid * 0.8], [0, 0.8, -grid * 1.1], yfov=0.9, aspect=1.0)
+    g.write(path)
+
+
 if __name__ == "__main__":
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    default_scene(os.path.join(root, "scenes", "default.gltf"))
+    if len(sys.argv) > 2 and sys.argv[1] == "--bench":
+        # Benchmark scenes are generated, not committed: 128k and 1.0M triangles.
+        os.makedirs(sys.argv[2], exist_ok=True)
+        bench_scene(os.path.join(sys.argv[2], "bench_100k.gltf"), 5, 4)  # 25 x 5120 = 128k
+        bench_scene(os.path.join(sys.argv[2], "bench_1m.gltf"), 7, 5)    # 49 x 20480 = 1.0M
+    else:
+        default_scene(os.path.join(root, "scenes", "default.gltf"))
