@@ -74,7 +74,10 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--camera") o.camera = value();
         else if (a == "--device") o.device = value();
         else if (a == "--screenshot") o.screenshot = value();
-        else if (a == "--spp") o.spp = parse_uint(a, value(), 1, MAX_SPP);
+        else if (a == "--spp") {
+            o.spp = parse_uint(a, value(), 1, MAX_SPP);
+            o.spp_given = true;
+        }
         else if (a == "--width") o.width = parse_uint(a, value(), 1, MAX_IMAGE_SIZE);
         else if (a == "--height") o.height = parse_uint(a, value(), 1, MAX_IMAGE_SIZE);
         else if (a == "--max-bounces") o.max_bounces = parse_uint(a, value(), 0, MAX_BOUNCES);

@@ -18,6 +18,7 @@ struct Options {
     std::string device;     // --device SUBSTRING
     std::string screenshot; // --screenshot SHOT.png (view)
     uint32_t spp = 64;
+    bool spp_given = false; // --spp on the command line: the viewer stops accumulating there
     std::optional<uint32_t> width;
     std::optional<uint32_t> height;
     uint32_t sampler = 2; // gpu::SAMPLER_JITTERED

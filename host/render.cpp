@@ -234,7 +234,15 @@ void Renderer::set_globals(const gpu::SceneGlobals& globals) {
     reset();
 }
 
-void Renderer::pass(uint32_t first_sample, uint32_t samples) {
+void Renderer::render_bands(uint32_t first_sample, uint32_t samples,
+                            std::span<const uint32_t> band_starts, uint32_t band_rows) {
+    if (band_rows == 0 || band_rows > TILE || band_rows % gpu::WORKGROUP_SIZE_Y != 0)
+        throw Error("Renderer::render_bands: band_rows must be a multiple of 8 up to 256");
+    if (!band_starts.empty()) pass(first_sample, samples, band_starts, band_rows);
+}
+
+void Renderer::pass(uint32_t first_sample, uint32_t samples,
+                    std::span<const uint32_t> band_starts, uint32_t band_rows) {
     VkCommandBuffer cmd = ctx_.begin_commands();
     // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every
     // pass and the host keeps the 64-bit totals.
@@ -249,15 +257,19 @@ void Renderer::pass(uint32_t first_sample, uint32_t samples) {
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
     }
     // One dispatch per tile; tiles touch disjoint pixels, so they need no barrier between them.
-    for (uint32_t y = 0; y < globals_.height; y += TILE) {
+    auto rows = [&](uint32_t y, uint32_t tile_rows) {
         for (uint32_t x = 0; x < globals_.width; x += TILE) {
             gpu::DispatchParams p{x, y, first_sample, samples};
             uint32_t w = std::min(TILE, globals_.width - x);
-            uint32_t h = std::min(TILE, globals_.height - y);
+            uint32_t h = std::min(tile_rows, globals_.height - y);
             pipeline_->dispatch(cmd, &p, (w + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
                                 (h + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
         }
-    }
+    };
+    if (band_starts.empty())
+        for (uint32_t y = 0; y < globals_.height; y += TILE) rows(y, TILE);
+    for (uint32_t y : band_starts)
+        if (y < globals_.height) rows(y, band_rows);
     vk::compute_barrier(cmd);
     if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
     auto t0 = std::chrono::steady_clock::now();

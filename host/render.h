@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace drt {
@@ -64,6 +65,14 @@ public:
     // Adds `samples` per pixel, sample indices continuing from samples_done(). Calls
     // `progress` after each submitted pass.
     void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {});
+    // The viewer's partial pass, for when one sample of the whole image takes longer than a
+    // frame: adds `samples` (indices from first_sample) to the rows [y, y + band_rows) for each
+    // y in band_starts, in one submit. band_rows and each y are multiples of
+    // gpu::WORKGROUP_SIZE_Y, band_rows <= 256. samples_done() is left alone: pixels then differ
+    // in count and the caller knows which have what (the image, sum / count per pixel, stays
+    // exact).
+    void render_bands(uint32_t first_sample, uint32_t samples,
+                      std::span<const uint32_t> band_starts, uint32_t band_rows);
     // Mean radiance, RGBA float, row 0 at the top, A = 1.
     std::vector<float> image();
 
@@ -75,7 +84,9 @@ public:
     vk::Buffer& buffer(uint32_t binding) { return buffers_.at(binding); }
 
 private:
-    void pass(uint32_t first_sample, uint32_t samples);
+    // Every pixel when band_starts is empty, else those bands (render_bands).
+    void pass(uint32_t first_sample, uint32_t samples, std::span<const uint32_t> band_starts = {},
+              uint32_t band_rows = 0);
     vk::Context& ctx_;
     gpu::SceneGlobals globals_;
     std::vector<vk::Buffer> buffers_; // indexed by BINDING_*
