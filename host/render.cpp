@@ -38,14 +38,56 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
         f.materials.push_back(g);
     }
 
-    // Bounds of every primitive, triangles first then spheres: primitive id order.
+    // Motion: each track's keys, as rows of the relative matrices.
+    const bool moving_shutter = scene.camera.shutter_close > scene.camera.shutter_open;
+    for (const MotionTrack& t : scene.motions) {
+        f.tracks.push_back({static_cast<uint32_t>(f.keys.size()),
+                            static_cast<uint32_t>(t.times.size()), 0, 0});
+        for (size_t k = 0; k < t.times.size(); ++k) {
+            const glm::mat4& m = t.relative[k];
+            gpu::MotionKey key{};
+            key.row0 = glm::vec4(m[0][0], m[1][0], m[2][0], m[3][0]);
+            key.row1 = glm::vec4(m[0][1], m[1][1], m[2][1], m[3][1]);
+            key.row2 = glm::vec4(m[0][2], m[1][2], m[2][2], m[3][2]);
+            key.time = t.times[k];
+            f.keys.push_back(key);
+        }
+    }
+    if (moving_shutter && !scene.motions.empty()) f.features |= gpu::FEATURE_MOTION;
+    auto track = [&](uint32_t motion) {
+        return (f.features & gpu::FEATURE_MOTION) && motion != STATIC ? motion : gpu::NONE;
+    };
+
+    // Bounds of every primitive, triangles first then spheres: primitive id order. A moving
+    // primitive's box encloses its whole motion: between keys each point moves on a straight
+    // line (the matrices are interpolated linearly), so the keys' boxes bound it exactly.
     std::vector<Aabb> bounds(nt + scene.spheres.size());
-    for (uint32_t i = 0; i < nt; ++i)
-        for (const auto& p : scene.triangles[i].p) bounds[i].grow(p);
+    for (uint32_t i = 0; i < nt; ++i) {
+        const Triangle& t = scene.triangles[i];
+        if (track(t.motion) == gpu::NONE) {
+            for (const auto& p : t.p) bounds[i].grow(p);
+            continue;
+        }
+        for (const glm::mat4& m : scene.motions[t.motion].relative)
+            for (const auto& p : t.p) bounds[i].grow(glm::vec3(m * glm::vec4(p, 1.0f)));
+    }
     for (size_t i = 0; i < scene.spheres.size(); ++i) {
         const Sphere& s = scene.spheres[i];
-        bounds[nt + i].grow(s.center - glm::vec3(s.radius));
-        bounds[nt + i].grow(s.center + glm::vec3(s.radius));
+        if (track(s.motion) == gpu::NONE) {
+            bounds[nt + i].grow(s.center - glm::vec3(s.radius));
+            bounds[nt + i].grow(s.center + glm::vec3(s.radius));
+            continue;
+        }
+        // The radius grows at most by the matrix's largest singular value, which its Frobenius
+        // norm bounds (loosely, by sqrt(3) for a uniform scale: safe, and only moving spheres).
+        for (const glm::mat4& m : scene.motions[s.motion].relative) {
+            glm::mat3 a(m);
+            float scale = std::sqrt(glm::dot(a[0], a[0]) + glm::dot(a[1], a[1]) +
+                                    glm::dot(a[2], a[2]));
+            glm::vec3 c(m * glm::vec4(s.center, 1.0f));
+            bounds[nt + i].grow(c - glm::vec3(s.radius * scale));
+            bounds[nt + i].grow(c + glm::vec3(s.radius * scale));
+        }
     }
     f.bvh = build_bvh(bounds, bvh_options);
     f.nodes = std::move(f.bvh.nodes);
@@ -68,6 +110,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
         g.p2 = t.p[2];
         g.material = t.material;
         g.light = gpu::NONE;
+        g.motion = track(t.motion);
         for (int k = 0; k < 3; ++k) (&f.normals[i].n0)[k] = glm::vec4(t.n[k], 0.0f);
         if (t.has_normals) f.features |= gpu::FEATURE_SHADING_NORMALS;
         used(t.material);
@@ -87,6 +130,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
         g.radius = s.radius;
         g.material = s.material;
         g.light = gpu::NONE;
+        g.motion = track(s.motion);
         used(s.material);
         const Material& m = scene.materials[s.material];
         float p = luminance(m.emission) * 4.0f * float(M_PI) * s.radius * s.radius * float(M_PI);
@@ -120,6 +164,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
                                                 : gpu::PUNCTUAL_DIRECTIONAL;
         g.cos_inner = std::cos(l.inner_cone);
         g.cos_outer = std::cos(l.outer_cone);
+        g.motion = track(l.motion);
         f.punctual.push_back(g);
     }
     if (!f.punctual.empty()) f.features |= gpu::FEATURE_PUNCTUAL_LIGHTS;
@@ -159,6 +204,8 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.strata = std::max(1u, settings.spp);
     strata_grid(g.strata, g.strata_x, g.strata_y);
     g.seed = settings.seed;
+    g.camera_motion = (flat.features & gpu::FEATURE_MOTION) && c.motion != STATIC ? c.motion
+                                                                                : gpu::NONE;
     return g;
 }
 
@@ -189,6 +236,8 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_MATERIALS] = storage(ctx, flat.materials, "materials");
     b[gpu::BINDING_LIGHTS] = storage(ctx, flat.lights, "lights");
     b[gpu::BINDING_PUNCTUAL] = storage(ctx, flat.punctual, "punctual lights");
+    b[gpu::BINDING_MOTION_TRACKS] = storage(ctx, flat.tracks, "motion tracks");
+    b[gpu::BINDING_MOTION_KEYS] = storage(ctx, flat.keys, "motion keys");
     uint64_t pixels = uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * 2 * sizeof(glm::vec4),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");

@@ -36,6 +36,8 @@ struct FlatScene {
     std::vector<gpu::Material> materials;
     std::vector<gpu::AreaLight> lights;
     std::vector<gpu::PunctualLight> punctual;
+    std::vector<gpu::MotionTrack> tracks;
+    std::vector<gpu::MotionKey> keys;
     uint32_t features = 0; // FEATURE_* bits the scene needs
     Bvh bvh;               // the tree's statistics (its arrays are moved into nodes/prim_index)
 };

@@ -29,5 +29,7 @@ layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { AreaLight ligh
 layout(std430, binding = BINDING_PUNCTUAL) readonly buffer Punctual { PunctualLight punctual[]; };
 layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
+layout(std430, binding = BINDING_MOTION_TRACKS) readonly buffer Tracks { MotionTrack tracks[]; };
+layout(std430, binding = BINDING_MOTION_KEYS) readonly buffer Keys { MotionKey motion_keys[]; };
 
 #endif

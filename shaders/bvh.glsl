@@ -6,6 +6,7 @@
 #define DRT_BVH_GLSL
 
 #include "intersect.glsl"
+#include "motion.glsl"
 
 struct Hit {
     float t;
@@ -17,7 +18,7 @@ struct Hit {
 bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit) {
     float t;
     if (!HAS_SPHERES || prim < globals.num_triangles) {
-        Triangle tri = triangles[prim];
+        Triangle tri = triangle_at(prim, ray.time);
         vec2 bary;
         if (intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary)) {
             hit.t = t;
@@ -26,7 +27,7 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit)
             return true;
         }
     } else {
-        Sphere s = spheres[prim - globals.num_triangles];
+        Sphere s = sphere_at(prim - globals.num_triangles, ray.time);
         if (intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, t)) {
             hit.t = t;
             hit.prim = prim;

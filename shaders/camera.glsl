@@ -6,20 +6,32 @@
 #define DRT_CAMERA_GLSL
 
 #include "intersect.glsl"
+#include "motion.glsl"
 #include "sampling.glsl"
 
 // film: position in pixels, x right and y down from the top-left corner of the image.
 Ray camera_ray(vec2 film, vec2 lens_u, float time) {
     float px = (2.0 * film.x / float(globals.width) - 1.0) * globals.tan_half_fov_y * globals.aspect;
     float py = (1.0 - 2.0 * film.y / float(globals.height)) * globals.tan_half_fov_y;
-    vec3 d = px * globals.camera_right.xyz + py * globals.camera_up.xyz + globals.camera_forward.xyz;
+    vec3 right = globals.camera_right.xyz;
+    vec3 up = globals.camera_up.xyz;
+    vec3 forward = globals.camera_forward.xyz;
+    vec3 origin = globals.camera_position.xyz;
+    if (HAS_MOTION && globals.camera_motion != NONE) { // the camera's node moves too
+        Affine m = motion_at(globals.camera_motion, time);
+        origin = transform_point(m, origin);
+        right = normalize(transform_vector(m, right));
+        up = normalize(transform_vector(m, up));
+        forward = normalize(transform_vector(m, forward));
+    }
+    vec3 d = px * right + py * up + forward;
     Ray ray;
-    ray.origin = globals.camera_position.xyz;
+    ray.origin = origin;
     ray.time = time;
     if (HAS_THIN_LENS) {
         vec3 focus = ray.origin + globals.focus_distance * d; // d's view-axis component is 1
         vec2 l = globals.aperture_radius * concentric_disk(lens_u);
-        ray.origin += l.x * globals.camera_right.xyz + l.y * globals.camera_up.xyz;
+        ray.origin += l.x * right + l.y * up;
         ray.dir = normalize(focus - ray.origin);
     } else {
         ray.dir = normalize(d);

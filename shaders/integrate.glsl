@@ -48,7 +48,7 @@ struct SurfaceHit {
 SurfaceHit surface_at(Ray ray, Hit hit) {
     SurfaceHit sh;
     if (!HAS_SPHERES || hit.prim < globals.num_triangles) {
-        Triangle tri = triangles[hit.prim];
+        Triangle tri = triangle_at(hit.prim, ray.time);
         float b0 = 1.0 - hit.bary.x - hit.bary.y;
         sh.p = b0 * tri.p0 + hit.bary.x * tri.p1 + hit.bary.y * tri.p2;
         sh.ng = normalize(cross(tri.p1 - tri.p0, tri.p2 - tri.p0));
@@ -56,13 +56,14 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         if (HAS_SHADING_NORMALS) {
             TriangleNormals tn = normals[hit.prim];
             vec3 n = b0 * tn.n0.xyz + hit.bary.x * tn.n1.xyz + hit.bary.y * tn.n2.xyz;
+            if (HAS_MOTION && tri.motion != NONE) n = transform_normal(motion_at(tri.motion, ray.time), n);
             if (dot(n, n) > 0.0) sh.ns = normalize(n);
             if (dot(sh.ns, sh.ng) < 0.0) sh.ns = -sh.ns;
         }
         sh.material = tri.material;
         sh.light = tri.light;
     } else {
-        Sphere s = spheres[hit.prim - globals.num_triangles];
+        Sphere s = sphere_at(hit.prim - globals.num_triangles, ray.time);
         vec3 p = ray.origin + hit.t * ray.dir;
         sh.ng = s.radius > 0.0 ? normalize(p - s.center) : -ray.dir;
         sh.p = s.center + s.radius * sh.ng;
@@ -75,15 +76,16 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 
 // Direct light at a diffuse vertex: one area-light sample and every punctual light, each with
 // a shadow ray. n is the shading normal and ng the geometric normal, both facing the viewer.
-vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, inout Sampler s, inout uint rays) {
+vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, inout Sampler s,
+                  inout uint rays) {
     vec3 result = vec3(0.0);
     vec3 origin = offset_ray(p, ng);
     if (HAS_AREA_LIGHTS && globals.num_lights > 0u) {
-        LightSample ls = sample_area_light(p, s);
+        LightSample ls = sample_area_light(p, time, s);
         float cos_s = dot(n, ls.dir);
         if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
             rays++;
-            Ray shadow = Ray(origin, ls.dir, 0.0);
+            Ray shadow = Ray(origin, ls.dir, time);
             if (!occluded(shadow, 0.0, ls.dist * (1.0 - 1e-4))) {
                 float bsdf_pdf = cos_s / PI;
                 float w = power_heuristic(ls.pdf, bsdf_pdf);
@@ -93,11 +95,11 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, inout Sampler s, inout u
     }
     if (HAS_PUNCTUAL_LIGHTS) {
         for (uint i = 0u; i < globals.num_punctual; ++i) {
-            LightSample ls = sample_punctual(i, p);
+            LightSample ls = sample_punctual(i, p, time);
             float cos_s = dot(n, ls.dir);
             if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
             rays++;
-            Ray shadow = Ray(origin, ls.dir, 0.0);
+            Ray shadow = Ray(origin, ls.dir, time);
             float t_max = ls.dist < 1e30 ? ls.dist * (1.0 - 1e-4) : 1e30;
             if (!occluded(shadow, 0.0, t_max)) result += (albedo / PI) * ls.radiance * cos_s;
         }
@@ -128,7 +130,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         if (HAS_AREA_LIGHTS && sh.light != NONE &&
             (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
             float w = 1.0;
-            if (!specular) w = power_heuristic(prev_pdf, area_light_pdf(sh.light, hit.prim, prev_p, sh.p));
+            if (!specular) w = power_heuristic(prev_pdf, area_light_pdf(sh.light, hit.prim, prev_p, sh.p, ray.time));
             L += beta * m.emission.rgb * w;
         }
         if (depth >= globals.max_bounces) break;
@@ -143,7 +145,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             if (!scatter_metal(m, ray.dir, ns, ng, s, dir, weight)) break;
             specular = true;
         } else {
-            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, s, rays);
+            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, ray.time, s, rays);
             dir = cosine_hemisphere(ns, next_2d(s));
             float cos_o = dot(dir, ns);
             if (cos_o <= 0.0 || dot(dir, ng) <= 0.0) break;

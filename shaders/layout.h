@@ -33,7 +33,9 @@ DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[] (emitters sampled by next-
 DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[]
 DRT_CONST uint BINDING_ACCUM = 9;      // vec4[2 * pixels]: (sum rgb, count), (Kahan compensation)
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
-DRT_CONST uint BINDING_COUNT = 11;
+DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[]: key range of each moving node
+DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[]: the keys of all tracks
+DRT_CONST uint BINDING_COUNT = 13;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -92,7 +94,7 @@ struct Triangle {
     vec3 p1;
     uint light; // index into AreaLight[], NONE when the material does not emit
     vec3 p2;
-    uint pad0;
+    uint motion; // MotionTrack index, NONE when static
 };
 
 // Per-vertex shading normals of a triangle (w unused). Used only with FEATURE_SHADING_NORMALS.
@@ -107,8 +109,8 @@ struct Sphere {
     float radius;
     uint material;
     uint light; // index into AreaLight[], NONE when the material does not emit
+    uint motion; // MotionTrack index, NONE when static
     uint pad0;
-    uint pad1;
 };
 
 // Material flags.
@@ -154,6 +156,32 @@ struct PunctualLight {
     float cos_outer;
     vec3 intensity; // colour x intensity
     float cos_inner;
+    uint motion; // MotionTrack index, NONE when static
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// ---- Motion -----------------------------------------------------------------------------------
+
+// A moving node's pose relative to shutter_open at one time: the affine matrix as three rows
+// (world = rows . (p, 1)). Between two keys the rows are interpolated linearly.
+struct MotionKey {
+    vec4 row0;
+    vec4 row1;
+    vec4 row2;
+    float time;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+// The keys of one moving node: MotionKey[first .. first + count), times non-decreasing.
+struct MotionTrack {
+    uint first;
+    uint count;
+    uint pad0;
+    uint pad1;
 };
 
 // ---- Per-render constants ---------------------------------------------------------------------
@@ -181,7 +209,7 @@ struct SceneGlobals {
     uint strata_x;      // strata = strata_x * strata_y
     uint strata_y;
     uint seed;
-    uint pad0;
+    uint camera_motion; // MotionTrack of the camera's node, NONE when it does not move
     uint pad1;
     uint pad2;
 };
@@ -217,7 +245,9 @@ static_assert(sizeof(TriangleNormals) == 48);
 static_assert(sizeof(Sphere) == 32);
 static_assert(sizeof(Material) == 64);
 static_assert(sizeof(AreaLight) == 16);
-static_assert(sizeof(PunctualLight) == 48);
+static_assert(sizeof(PunctualLight) == 64);
+static_assert(sizeof(MotionKey) == 64);
+static_assert(sizeof(MotionTrack) == 16);
 static_assert(sizeof(SceneGlobals) % 16 == 0);
 static_assert(sizeof(DispatchParams) == 16);
 } // namespace drt::gpu

@@ -6,6 +6,7 @@
 #ifndef DRT_LIGHTS_GLSL
 #define DRT_LIGHTS_GLSL
 
+#include "motion.glsl"
 #include "sampling.glsl"
 
 struct LightSample {
@@ -54,13 +55,14 @@ float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
 }
 
 // pdf that next-event estimation would have chosen point q of primitive `prim` from p.
-float area_light_pdf(uint light, uint prim, vec3 p, vec3 q) {
+float area_light_pdf(uint light, uint prim, vec3 p, vec3 q, float time) {
     float pick = lights[light].pick_probability;
-    if (!HAS_SPHERES || prim < globals.num_triangles) return pick * triangle_pdf(triangles[prim], p, q);
-    return pick * sphere_pdf(spheres[prim - globals.num_triangles], p, q);
+    if (!HAS_SPHERES || prim < globals.num_triangles)
+        return pick * triangle_pdf(triangle_at(prim, time), p, q);
+    return pick * sphere_pdf(sphere_at(prim - globals.num_triangles, time), p, q);
 }
 
-LightSample sample_area_light(vec3 p, inout Sampler s) {
+LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     LightSample ls;
     ls.pdf = 0.0;
     ls.radiance = vec3(0.0);
@@ -72,7 +74,7 @@ LightSample sample_area_light(vec3 p, inout Sampler s) {
     AreaLight light = lights[li];
     if (light.pick_probability <= 0.0) return ls;
     if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
-        Triangle tri = triangles[light.prim];
+        Triangle tri = triangle_at(light.prim, time);
         vec2 b = uniform_triangle(u);
         vec3 q = (1.0 - b.x - b.y) * tri.p0 + b.x * tri.p1 + b.y * tri.p2;
         vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
@@ -88,7 +90,7 @@ LightSample sample_area_light(vec3 p, inout Sampler s) {
         ls.radiance = m.emission.rgb;
         ls.pdf = light.pick_probability * triangle_pdf(tri, p, q);
     } else {
-        Sphere sp = spheres[light.prim];
+        Sphere sp = sphere_at(light.prim, time);
         Material m = materials[sp.material];
         vec3 pc = sp.center - p;
         float dc2 = dot(pc, pc);
@@ -123,8 +125,13 @@ LightSample sample_area_light(vec3 p, inout Sampler s) {
 // Punctual light i seen from p: radiance holds the irradiance on a surface facing the light
 // (I / d^2 for point and spot, with the spot's smooth cone falloff from the KHR_lights_punctual
 // specification; E for directional lights).
-LightSample sample_punctual(uint i, vec3 p) {
+LightSample sample_punctual(uint i, vec3 p, float time) {
     PunctualLight l = punctual[i];
+    if (HAS_MOTION && l.motion != NONE) {
+        Affine m = motion_at(l.motion, time);
+        l.position = transform_point(m, l.position);
+        l.direction = normalize(transform_vector(m, l.direction));
+    }
     LightSample ls;
     ls.pdf = 0.0;
     if (l.kind == PUNCTUAL_DIRECTIONAL) {

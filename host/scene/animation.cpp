@@ -127,3 +127,63 @@ glm::vec2 animation_time_range(const Rig& rig) {
 }
 
 } // namespace drt
+
+namespace drt {
+
+// Angle in degrees between the rotation parts of two affine matrices (scale removed).
+static float turn_degrees(const glm::mat4& a, const glm::mat4& b) {
+    glm::mat3 ra(a), rb(b);
+    for (int c = 0; c < 3; ++c) {
+        float la = glm::length(ra[c]), lb = glm::length(rb[c]);
+        if (!(la > 0.0f) || !(lb > 0.0f)) return 0.0f;
+        ra[c] /= la;
+        rb[c] /= lb;
+    }
+    glm::mat3 r = glm::transpose(ra) * rb;
+    float cos_angle = std::clamp((r[0][0] + r[1][1] + r[2][2] - 1.0f) * 0.5f, -1.0f, 1.0f);
+    return glm::degrees(std::acos(cos_angle));
+}
+
+std::vector<float> motion_sample_times(const Rig& rig, float open, float close,
+                                       std::vector<std::vector<glm::mat4>>& poses) {
+    std::vector<float> times = {open, close};
+    for (const Channel& c : rig.channels) {
+        for (float k : c.times) {
+            if (k > open && k < close) times.push_back(k);
+            if (c.interpolation == Interpolation::Step && k > open && k <= close)
+                times.push_back(std::nextafter(k, -INFINITY));
+        }
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    poses.clear();
+    for (float t : times) poses.push_back(pose_nodes(rig, t));
+
+    // Split intervals where any node turns too far, until none does or the budget is spent.
+    bool split = true;
+    while (split && times.size() < MOTION_MAX_SAMPLES) {
+        split = false;
+        std::vector<float> nt = {times[0]};
+        std::vector<std::vector<glm::mat4>> np = {poses[0]};
+        for (size_t i = 0; i + 1 < times.size(); ++i) {
+            float mid = 0.5f * (times[i] + times[i + 1]);
+            bool wide = mid > times[i] && mid < times[i + 1];
+            float worst = 0.0f;
+            for (size_t n = 0; wide && n < poses[i].size(); ++n)
+                worst = std::max(worst, turn_degrees(poses[i][n], poses[i + 1][n]));
+            if (wide && worst > MOTION_MAX_STEP_DEGREES &&
+                nt.size() + (times.size() - i) < MOTION_MAX_SAMPLES) {
+                nt.push_back(mid);
+                np.push_back(pose_nodes(rig, mid));
+                split = true;
+            }
+            nt.push_back(times[i + 1]);
+            np.push_back(poses[i + 1]);
+        }
+        times = std::move(nt);
+        poses = std::move(np);
+    }
+    return times;
+}
+
+} // namespace drt

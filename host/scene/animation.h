@@ -57,3 +57,20 @@ std::vector<glm::mat4> pose_nodes(const Rig& rig, float t);
 glm::vec2 animation_time_range(const Rig& rig);
 
 } // namespace drt
+
+namespace drt {
+
+// Motion blur samples a moving node's world matrix often enough that linear interpolation of
+// the matrices between samples stays within this rotation of the true path (a chord error of
+// at most 1 - cos(0.5 deg) = 4e-5 of the distance from the rotation's centre).
+inline constexpr float MOTION_MAX_STEP_DEGREES = 1.0f;
+inline constexpr size_t MOTION_MAX_SAMPLES = 4096;
+
+// Sample times over [open, close] for motion blur: the ends, every key time inside, each
+// STEP key also just before it (so a jump is kept), and midpoints wherever some node turns by
+// more than MOTION_MAX_STEP_DEGREES between neighbours (at most MOTION_MAX_SAMPLES times).
+// `poses` receives pose_nodes(rig, t) for each time.
+std::vector<float> motion_sample_times(const Rig& rig, float open, float close,
+                                       std::vector<std::vector<glm::mat4>>& poses);
+
+} // namespace drt

@@ -977,7 +977,7 @@ glm::vec3 face_normal(const glm::vec3 p[3]) {
 }
 
 void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
-                   const std::string& where, Scene& scene) {
+                   uint32_t motion, const std::string& where, Scene& scene) {
     const glm::mat3 linear(world);
     const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
     // A mirroring transform turns counter-clockwise into clockwise; swapping two corners keeps
@@ -987,6 +987,7 @@ void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& worl
         Triangle t;
         t.material = lt.material;
         t.node = node;
+        t.motion = motion;
         t.has_normals = lt.has_normals;
         for (int k = 0; k < 3; ++k) {
             t.p[k] = glm::vec3(world * glm::vec4(lt.p[k], 1.0f));
@@ -1015,7 +1016,7 @@ void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& worl
 // ---- Spheres, cameras, lights, background -----------------------------------------------------
 
 // Node extras {"drt": {"sphere": {"radius": r, "material": m}}}; radius defaults to 1.
-void add_sphere(const Model& m, size_t i, const glm::mat4& world, Scene& scene) {
+void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motion, Scene& scene) {
     const std::string where = node_label(m, i);
     const Value* drt = drt_object(m.nodes[i].extras, where);
     if (!drt || !drt->Has("sphere")) return;
@@ -1025,6 +1026,7 @@ void add_sphere(const Model& m, size_t i, const glm::mat4& world, Scene& scene) 
     if (radius < 0.0) fail(where + ": sphere radius must be >= 0");
     Sphere sphere;
     sphere.node = uint32_t(i);
+    sphere.motion = motion;
     if (s.Has("material")) {
         const Value& mv = s.Get("material");
         double mat = mv.IsNumber() ? mv.GetNumberAsDouble() : -1.0;
@@ -1217,6 +1219,34 @@ PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
     return out;
 }
 
+// Motion tracks of the nodes (in `order`) whose world matrix changes while the shutter is open;
+// returns each node's track index or STATIC. Nothing moves when the shutter is closed.
+std::vector<uint32_t> motion_tracks(const Model& m, const Rig& rig, const std::vector<glm::mat4>& world_open,
+                                    const std::vector<size_t>& order, Scene& scene) {
+    std::vector<uint32_t> track(rig.rest.size(), STATIC);
+    const float open = scene.camera.shutter_open, close = scene.camera.shutter_close;
+    if (!(close > open) || rig.channels.empty()) return track;
+    std::vector<std::vector<glm::mat4>> poses;
+    std::vector<float> times = motion_sample_times(rig, open, close, poses);
+    for (size_t i : order) {
+        const glm::mat4 inverse_open = glm::inverse(world_open[i]);
+        MotionTrack t;
+        t.times = times;
+        bool moves = false;
+        for (size_t k = 0; k < times.size(); ++k) {
+            if (!all_finite(poses[k][i]))
+                fail(node_label(m, i) + ": animated transform is not finite");
+            moves = moves || poses[k][i] != world_open[i];
+            t.relative.push_back(poses[k][i] * inverse_open);
+        }
+        if (!moves) continue;
+        t.relative[0] = glm::mat4(1.0f); // exactly: the scene is posed at shutter_open
+        track[i] = uint32_t(scene.motions.size());
+        scene.motions.push_back(std::move(t));
+    }
+    return track;
+}
+
 glm::vec3 read_background(const Model& m, int s) {
     if (s < 0) return glm::vec3(0.0f);
     const std::string where = label("scene", m.scenes[size_t(s)].name, size_t(s));
@@ -1269,20 +1299,26 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
 
     const int cam_node = choose_camera(m, order, options.camera, scene, warnings);
     if (cam_node >= 0) read_lens(m, size_t(cam_node), scene.camera);
-    // The scene is seen at the opening of the shutter.
+    // The scene is posed at the opening of the shutter; nodes that move while it is open get
+    // a MotionTrack that carries that pose through the shutter interval.
     const std::vector<glm::mat4> world = pose_nodes(rig, scene.camera.shutter_open);
+    const std::vector<uint32_t> track = motion_tracks(m, rig, world, order, scene);
 
     for (size_t i : order) {
         const tinygltf::Node& node = m.nodes[i];
         const std::string where = node_label(m, i);
         if (!all_finite(world[i])) fail(where + ": world transform is not finite");
         if (node.mesh >= 0)
-            instance_mesh(meshes[size_t(node.mesh)], world[i], uint32_t(i), where, scene);
-        add_sphere(m, i, world[i], scene);
+            instance_mesh(meshes[size_t(node.mesh)], world[i], uint32_t(i), track[i], where,
+                          scene);
+        add_sphere(m, i, world[i], track[i], scene);
         int light = node_light(m, i);
-        if (light >= 0)
+        if (light >= 0) {
             scene.punctual_lights.push_back(convert_light(m, size_t(light), world[i], where));
+            scene.punctual_lights.back().motion = track[i];
+        }
     }
+    if (cam_node >= 0) scene.camera.motion = track[size_t(cam_node)];
     if (uint64_t(scene.spheres.size()) * kGpuSphereBytes > kMaxBufferBytes)
         fail("scene too large: " + str(scene.spheres.size()) + " spheres");
     if (cam_node >= 0)

@@ -12,6 +12,20 @@
 
 namespace drt {
 
+// Marks a primitive, light or camera that does not move.
+inline constexpr uint32_t STATIC = 0xffffffffu;
+
+// How a moving node carries its geometry over the shutter: relative[k] = world(times[k]) *
+// inverse(world(shutter_open)), so geometry stored as posed at shutter_open reaches its pose
+// at times[k] through relative[k]. Between keys the matrices are interpolated linearly (the
+// renderer's definition of the motion): exact for LINEAR translation and scale, and within
+// MOTION_MAX_STEP_DEGREES of the true arc for rotations; STEP keys appear twice, just before
+// and at their time, so jumps stay jumps.
+struct MotionTrack {
+    std::vector<float> times;          // non-decreasing, first = shutter_open, last = close
+    std::vector<glm::mat4> relative;   // one per time
+};
+
 // Every user-facing failure: one clear line, printed by main, exit code non-zero.
 struct Error : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -36,6 +50,7 @@ struct Triangle {
     bool has_normals = false;
     uint32_t material = 0;  // index into Scene::materials
     uint32_t node = 0;      // the glTF node that owns it
+    uint32_t motion = STATIC; // index into Scene::motions
 };
 
 struct Sphere {
@@ -43,6 +58,7 @@ struct Sphere {
     float radius = 1.0f;
     uint32_t material = 0;
     uint32_t node = 0;
+    uint32_t motion = STATIC;
 };
 
 enum class PunctualKind { Point, Spot, Directional };
@@ -55,6 +71,7 @@ struct PunctualLight {
     float inner_cone = 0.0f;                // radians
     float outer_cone = 0.785398163f;        // radians, glTF default pi/4
     std::string name;
+    uint32_t motion = STATIC;
 };
 
 struct Camera {
@@ -70,6 +87,7 @@ struct Camera {
     float focus_distance = 1.0f;         // along the view axis
     float shutter_open = 0.0f;
     float shutter_close = 0.0f;
+    uint32_t motion = STATIC; // the camera's node may move too
 };
 
 struct Scene {
@@ -82,6 +100,7 @@ struct Scene {
     std::vector<std::string> camera_names; // every perspective camera found, "node/camera"
     uint32_t animation_count = 0;    // glTF animations that move nodes
     uint32_t animated_nodes = 0;     // nodes moved by them
+    std::vector<MotionTrack> motions; // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f};
     std::vector<std::string> warnings; // ignored features etc., shown as one line by the CLI
 
