@@ -380,6 +380,7 @@ private:
     double seconds_per_band_sample_ = 0.0; // kept across restarts: the scene costs the same
     uint64_t last_work_ = 1;
     std::chrono::steady_clock::time_point started_;
+    uint32_t accumulation_ = 0; // restarts so far: names each "done" line
     bool restart_ = true, rebuild_ = true, redraw_ = true, reported_ = false;
 
     // Presentation.
@@ -480,7 +481,10 @@ void Viewer::on_key(int key, int mods) {
     switch (key) {
     case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window_.handle, GLFW_TRUE); return;
     case GLFW_KEY_H: print_help(); return;
-    case GLFW_KEY_R: restart_ = true; return;
+    case GLFW_KEY_R:
+        std::printf("drt view: restart\n");
+        restart_ = true;
+        break;
     case GLFW_KEY_S:
         if (ctrl) save();
         else fly(-step * camera_.forward);
@@ -545,7 +549,8 @@ void Viewer::set_sampler(uint32_t sampler) {
 }
 
 void Viewer::on_button(int button, int action, int mods) {
-    glfwGetCursorPos(window_.handle, &cursor_x_, &cursor_y_);
+    // The cursor is where the last motion event put it, not where glfwGetCursorPos says it is
+    // now: events may be processed after the pointer moved on (scripted input, slow frames).
     bool down = action == GLFW_PRESS;
     if (button == GLFW_MOUSE_BUTTON_LEFT && down && (mods & GLFW_MOD_CONTROL)) {
         focus_at_cursor();
@@ -559,6 +564,7 @@ void Viewer::on_cursor(double x, double y) {
     float dx = float(x - cursor_x_), dy = float(y - cursor_y_);
     cursor_x_ = x;
     cursor_y_ = y;
+    if (dx == 0.0f && dy == 0.0f) return;
     if (orbiting_) orbit(dx, dy);
     else if (panning_) pan(dx, dy);
 }
@@ -722,6 +728,7 @@ void Viewer::apply_changes() {
     }
     if (rebuild_ || restart_) {
         done_ = 0;
+        ++accumulation_;
         reported_ = false;
         redraw_ = true;
         started_ = std::chrono::steady_clock::now();
@@ -934,7 +941,8 @@ int Viewer::run() {
             update_title(frame_seconds);
             double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_)
                            .count();
-            std::printf("drt view: done: %u spp in %.2f s\n", uint32_t(done_ / bands_), s);
+            std::printf("drt view: #%u done: %u spp in %.2f s\n", accumulation_,
+                        uint32_t(done_ / bands_), s);
             std::fflush(stdout);
         }
         idle = done_ >= target_band_samples();
