@@ -42,6 +42,10 @@ constexpr uint32_t MAX_SAMPLES_PER_PASS = 1024;
 constexpr uint32_t BAND_ROWS = gpu::WORKGROUP_SIZE_Y;
 // Rows of a band when whole samples are added: the Renderer's tile height, few dispatches.
 constexpr uint32_t FULL_PASS_ROWS = 256;
+// When one sample of the image takes longer than a frame (lavapipe at 512 x 512), a restart
+// first renders one sample of a preview this many times smaller per side (1/16 of the work), so
+// a moving camera shows a whole, coarse image at once instead of a few bands.
+constexpr uint32_t PREVIEW_DIVISOR = 4;
 // Camera motion per input event, relative to the scene's size or the pivot distance.
 constexpr float ORBIT_RADIANS_PER_PIXEL = 0.005f;
 constexpr float DOLLY_PER_WHEEL_STEP = 0.85f; // distance to the pivot, times this per notch
@@ -344,7 +348,10 @@ private:
     // Rendering.
     uint32_t epoch_spp() const; // the jittered/regular stratification epoch
     uint64_t target_band_samples() const;
+    gpu::SceneGlobals globals(uint32_t width, uint32_t height) const;
     gpu::SceneGlobals globals() const;
+    VkExtent2D preview_extent() const;
+    void bind_display();
     uint32_t features() const;
     void apply_changes();
     double render_slice();
@@ -373,6 +380,8 @@ private:
     // band-sample i is sample i / bands of band order_[i % bands], order_ interleaving the bands
     // so a part of a sample covers the whole image sparsely.
     std::unique_ptr<Renderer> renderer_;
+    std::unique_ptr<Renderer> preview_; // made once a full sample proves slower than a frame
+    bool preview_ready_ = false;        // it holds a sample of the current view
     uint32_t renderer_sampler_ = 0, renderer_features_ = 0;
     uint32_t bands_ = 0;
     std::vector<uint32_t> order_;
@@ -673,9 +682,27 @@ uint32_t Viewer::features() const {
 }
 
 gpu::SceneGlobals Viewer::globals() const {
+    return globals(swapchain_.extent.width, swapchain_.extent.height);
+}
+
+VkExtent2D Viewer::preview_extent() const {
+    const VkExtent2D e = swapchain_.extent;
+    return {(e.width + PREVIEW_DIVISOR - 1) / PREVIEW_DIVISOR,
+            (e.height + PREVIEW_DIVISOR - 1) / PREVIEW_DIVISOR};
+}
+
+void Viewer::bind_display() {
+    display_->bind_buffer(gpu::DISPLAY_BINDING_ACCUM, renderer_->buffer(gpu::BINDING_ACCUM));
+    display_->bind_buffer(gpu::DISPLAY_BINDING_PIXELS, pixels_);
+    // Without a preview the binding still needs a buffer; the kernel does not read it then.
+    display_->bind_buffer(gpu::DISPLAY_BINDING_PREVIEW,
+                          (preview_ ? preview_ : renderer_)->buffer(gpu::BINDING_ACCUM));
+}
+
+gpu::SceneGlobals Viewer::globals(uint32_t width, uint32_t height) const {
     RenderSettings s;
-    s.width = swapchain_.extent.width;
-    s.height = swapchain_.extent.height;
+    s.width = width;
+    s.height = height;
     s.spp = epoch_spp();
     s.sampler = sampler_;
     s.max_bounces = bounces_;
@@ -703,16 +730,17 @@ void Viewer::apply_changes() {
         // A new size, sampler (a specialization constant) or feature set: a new Renderer, the
         // old one released first so the two never hold memory together.
         renderer_.reset();
+        preview_.reset();
         uint32_t saved = flat_.features;
         flat_.features = f;
         renderer_ = std::make_unique<Renderer>(ctx_, flat_, globals(), sampler_);
         flat_.features = saved;
         renderer_sampler_ = sampler_;
         renderer_features_ = f;
-        display_->bind_buffer(gpu::DISPLAY_BINDING_ACCUM, renderer_->buffer(gpu::BINDING_ACCUM));
         pixels_ = vk::Buffer(ctx_, uint64_t(e.width) * e.height * 4,
                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "display pixels");
-        display_->bind_buffer(gpu::DISPLAY_BINDING_PIXELS, pixels_);
+        pixels_.fill_zero(); // black where nothing was sampled yet
+        bind_display();
         bands_ = (e.height + BAND_ROWS - 1) / BAND_ROWS;
         // Bit-reversed band order: any prefix of it is spread evenly over the image.
         uint32_t bits = 0;
@@ -725,15 +753,24 @@ void Viewer::apply_changes() {
         }
     } else if (restart_) {
         renderer_->set_globals(globals());
+        if (preview_) preview_->set_globals(globals(preview_extent().width, preview_extent().height));
     }
     if (rebuild_ || restart_) {
         done_ = 0;
+        preview_ready_ = false;
         ++accumulation_;
         reported_ = false;
         redraw_ = true;
         started_ = std::chrono::steady_clock::now();
     }
     rebuild_ = restart_ = false;
+}
+
+// The bands of a pass over every row.
+std::vector<uint32_t> full_pass(uint32_t height) {
+    std::vector<uint32_t> starts;
+    for (uint32_t y = 0; y < height; y += FULL_PASS_ROWS) starts.push_back(y);
+    return starts;
 }
 
 // Adds the next slice of band-samples; returns the seconds it took.
@@ -750,17 +787,32 @@ double Viewer::render_slice() {
     }
     work = std::min(work, total - done_);
     last_work_ = std::max<uint64_t>(1, work);
-    auto t0 = std::chrono::steady_clock::now();
+    const bool slow = seconds_per_band_sample_ * bands_ > FRAME_TARGET_SECONDS;
+    if (slow && o_.frames == 0 && done_ < bands_ && !preview_ready_) {
+        const VkExtent2D p = preview_extent();
+        if (!preview_) {
+            uint32_t saved = flat_.features;
+            flat_.features = renderer_features_;
+            preview_ = std::make_unique<Renderer>(ctx_, flat_, globals(p.width, p.height),
+                                                  sampler_);
+            flat_.features = saved;
+            bind_display();
+        }
+        preview_->render_bands(0, 1, full_pass(p.height), FULL_PASS_ROWS);
+        preview_ready_ = true;
+        // It took about 1/16 of a sample: this frame's own share is smaller.
+        uint64_t share = bands_ / (PREVIEW_DIVISOR * PREVIEW_DIVISOR);
+        work = std::max<uint64_t>(1, work > share ? work - share : 1);
+    }
+    auto t0 = std::chrono::steady_clock::now(); // the estimate is of full-resolution work only
     uint64_t end = done_ + work;
     while (done_ < end) {
         uint32_t sample = uint32_t(done_ / bands_);
         uint32_t band = uint32_t(done_ % bands_);
         if (band == 0 && end - done_ >= bands_) { // whole samples: all rows in one pass
             uint32_t k = uint32_t(std::min<uint64_t>((end - done_) / bands_, MAX_SAMPLES_PER_PASS));
-            std::vector<uint32_t> starts;
-            for (uint32_t y = 0; y < swapchain_.extent.height; y += FULL_PASS_ROWS)
-                starts.push_back(y);
-            renderer_->render_bands(sample, k, starts, FULL_PASS_ROWS);
+            renderer_->render_bands(sample, k, full_pass(swapchain_.extent.height),
+                                    FULL_PASS_ROWS);
             done_ += uint64_t(k) * bands_;
         } else { // part of one sample: the next bands in order_
             uint32_t n = uint32_t(std::min<uint64_t>(end - done_, bands_ - band));
@@ -796,7 +848,9 @@ Viewer::Presented Viewer::present(bool read_back) {
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vk::check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
-    gpu::DisplayParams p{e.width, e.height, std::exp2(exposure_), swapchain_.swap_rb ? 1u : 0u};
+    const VkExtent2D pe = preview_extent();
+    gpu::DisplayParams p{e.width,  e.height, std::exp2(exposure_), swapchain_.swap_rb ? 1u : 0u,
+                         pe.width, pe.height, preview_ready_ ? PREVIEW_DIVISOR : 0u, 0u};
     display_->dispatch(cmd_, &p, (e.width + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
                        (e.height + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
     vk::compute_barrier(cmd_);
@@ -906,6 +960,10 @@ int Viewer::run() {
         if (idle && o_.frames == 0) glfwWaitEvents();
         else glfwPollEvents();
         if (glfwWindowShouldClose(window_.handle)) break;
+        if (glfwGetWindowAttrib(window_.handle, GLFW_ICONIFIED)) { // minimised: nothing to show
+            glfwWaitEvents();
+            continue;
+        }
         auto t0 = std::chrono::steady_clock::now();
         if (lost_) {
             swapchain_.recreate_surface();

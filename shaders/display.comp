@@ -1,8 +1,10 @@
 // display.comp — the viewer's tone mapping: the accumulation's sum / count per pixel, times
 // 2^exposure, clamped, sRGB-encoded and rounded exactly as host/image_io.cpp's to_srgb8 does (so
 // a screenshot matches `drt render --png`), packed into the swapchain's byte order. A pixel with
-// no sample yet (the first pass after a restart is split into bands of rows) shows the nearest
-// sampled pixel above or below it, so a moving camera shows a coarse image instead of black.
+// no sample yet (the first pass after a restart is split into bands of rows) shows the preview
+// (a low-resolution accumulation) when there is one, else the nearest sampled pixel a few rows
+// above or below it, else keeps what it showed before: a moving camera shows a coarse, then a
+// full image, never black bands.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 
@@ -12,11 +14,12 @@ layout(local_size_x = WORKGROUP_SIZE_X, local_size_y = WORKGROUP_SIZE_Y, local_s
 layout(push_constant) uniform Push { DisplayParams params; };
 layout(std430, binding = DISPLAY_BINDING_ACCUM) readonly buffer Accum { vec4 accum[]; };
 layout(std430, binding = DISPLAY_BINDING_PIXELS) writeonly buffer Pixels { uint pixels[]; };
+layout(std430, binding = DISPLAY_BINDING_PREVIEW) readonly buffer Preview { vec4 preview[]; };
 
-// The viewer renders partial passes in bands of WORKGROUP_SIZE_Y rows; a hole is filled from
-// the same row of a band this many bands away at most (512 rows: any image the first frame
-// after a restart covers at least sparsely).
-const uint FILL_BANDS = 64u;
+// The viewer renders partial passes in bands of WORKGROUP_SIZE_Y rows, in an interleaved order;
+// a hole is filled from the same row of a band this many bands away at most. Further, the
+// copy would smear a few rows over the whole image: the old pixel is kinder.
+const uint FILL_BANDS = 4u;
 
 uint to_srgb8(float linear) {
     float x = linear * params.scale;
@@ -29,6 +32,11 @@ uint to_srgb8(float linear) {
 // (sum rgb, count) of pixel (x, y), or of the nearest sampled pixel in its column.
 vec4 sampled(uint x, uint y) {
     vec4 s = accum[2u * (y * params.width + x)];
+    if (s.w == 0.0 && params.preview_divisor != 0u) {
+        uvec2 q = min(uvec2(x, y) / params.preview_divisor,
+                      uvec2(params.preview_width - 1u, params.preview_height - 1u));
+        s = preview[2u * (q.y * params.preview_width + q.x)];
+    }
     for (uint k = 1u; s.w == 0.0 && k <= FILL_BANDS; ++k) {
         uint d = k * WORKGROUP_SIZE_Y;
         if (y >= d) s = accum[2u * ((y - d) * params.width + x)];
@@ -41,6 +49,7 @@ void main() {
     uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= params.width || px.y >= params.height) return;
     vec4 s = sampled(px.x, px.y);
+    if (s.w == 0.0) return; // keep the previous frame's pixel
     float n = s.w > 0.0 ? s.w : 1.0;
     uvec3 c = uvec3(to_srgb8(s.x / n), to_srgb8(s.y / n), to_srgb8(s.z / n));
     if (params.swap_rb != 0u) c = c.bgr;

@@ -225,20 +225,26 @@ struct DispatchParams {
 // ---- The viewer's display kernel (shaders/display.comp) ----------------------------------------
 // It reads the render kernels' accumulation buffer (BINDING_ACCUM's vec4[2 * pixels]) at its own
 // binding DISPLAY_BINDING_ACCUM and writes one 8-bit RGBA pixel per uint, in the swapchain's
-// byte order, to DISPLAY_BINDING_PIXELS.
+// byte order, to DISPLAY_BINDING_PIXELS. DISPLAY_BINDING_PREVIEW is a low-resolution
+// accumulation shown where the full one has no sample yet.
 DRT_CONST uint DISPLAY_BINDING_ACCUM = 0;
 DRT_CONST uint DISPLAY_BINDING_PIXELS = 1;
-DRT_CONST uint DISPLAY_BINDING_COUNT = 2;
+DRT_CONST uint DISPLAY_BINDING_PREVIEW = 2;
+DRT_CONST uint DISPLAY_BINDING_COUNT = 3;
 
 struct DisplayParams {
     uint width;
     uint height;
     float scale;  // 2^exposure, computed on the host exactly as image_io.cpp's to_srgb8 does
     uint swap_rb; // 1: bytes B, G, R, A (B8G8R8A8 swapchains); 0: R, G, B, A
+    uint preview_width;
+    uint preview_height;
+    uint preview_divisor; // pixel (x, y) is preview pixel (x, y) / divisor; 0: no preview
+    uint pad0;
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(DisplayParams) == 16);
+static_assert(sizeof(DisplayParams) == 32);
 static_assert(sizeof(BvhNode) == 32);
 static_assert(sizeof(Triangle) == 48);
 static_assert(sizeof(TriangleNormals) == 48);
