@@ -89,7 +89,9 @@ constexpr KeyHelp KEYS[] = {
 // ---- GLFW -------------------------------------------------------------------------------------
 
 std::string glfw_error = "unknown reason"; // the last GLFW error, for the one line we print
-void on_glfw_error(int, const char* text) { glfw_error = text; }
+void on_glfw_error(int, const char* text) {
+    glfw_error = text;
+}
 
 struct Glfw {
     Glfw() {
@@ -147,7 +149,7 @@ vk::ContextOptions context_options(const Options& o, GLFWwindow* window) {
 // an SRGB one accepted: a buffer copy moves bytes unconverted, so either way the kernel writes
 // sRGB-encoded bytes, exactly to_srgb8's.
 class Swapchain {
-public:
+  public:
     Swapchain(vk::Context& ctx, GLFWwindow* window) : ctx_(ctx), window_(window) {}
     ~Swapchain() { destroy(handle); }
     Swapchain(const Swapchain&) = delete;
@@ -166,7 +168,7 @@ public:
     std::vector<VkImage> images;
     std::vector<VkSemaphore> ready; // per image: its copy is done, present may start
 
-private:
+  private:
     void destroy(VkSwapchainKHR swapchain);
     vk::Context& ctx_;
     GLFWwindow* window_;
@@ -174,7 +176,8 @@ private:
 
 void Swapchain::destroy(VkSwapchainKHR swapchain) {
     if (ctx_.device == VK_NULL_HANDLE) return;
-    for (VkSemaphore s : ready) vkDestroySemaphore(ctx_.device, s, nullptr);
+    for (VkSemaphore s : ready)
+        vkDestroySemaphore(ctx_.device, s, nullptr);
     ready.clear();
     images.clear();
     if (swapchain) vkDestroySwapchainKHR(ctx_.device, swapchain, nullptr);
@@ -203,8 +206,7 @@ bool Swapchain::recreate() {
     e.height = std::clamp(e.height, caps.minImageExtent.height, caps.maxImageExtent.height);
     if (e.width == 0 || e.height == 0) return false;
     if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT))
-        throw Error("the window's swapchain images cannot be copied into on " +
-                    ctx_.device_name());
+        throw Error("the window's swapchain images cannot be copied into on " + ctx_.device_name());
     uint32_t n = 0;
     vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_.physical, ctx_.surface, &n, nullptr);
     std::vector<VkSurfaceFormatKHR> formats(n);
@@ -243,7 +245,8 @@ bool Swapchain::recreate() {
     vkGetSwapchainImagesKHR(ctx_.device, handle, &n, images.data());
     ready.resize(n);
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    for (auto& s : ready) vk::check(vkCreateSemaphore(ctx_.device, &si, nullptr, &s), "semaphore");
+    for (auto& s : ready)
+        vk::check(vkCreateSemaphore(ctx_.device, &si, nullptr, &s), "semaphore");
     return true;
 }
 
@@ -323,7 +326,7 @@ std::string next_free_path(const std::string& stem, const std::string& ext) {
 }
 
 class Viewer {
-public:
+  public:
     static Viewer* of(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
     explicit Viewer(const Options& o);
     ~Viewer();
@@ -331,7 +334,7 @@ public:
     Viewer& operator=(const Viewer&) = delete;
     int run();
 
-private:
+  private:
     // Input (GLFW callbacks forward here).
     void on_key(int key, int mods);
     void on_button(int button, int action, int mods);
@@ -397,6 +400,7 @@ private:
     bool stale_ = true, lost_ = false;
     std::unique_ptr<vk::ComputePipeline> display_;
     vk::Buffer pixels_, readback_;
+    VkExtent2D pixels_extent_{0, 0};
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;
     VkSemaphore acquired_ = VK_NULL_HANDLE;
     VkFence fence_ = VK_NULL_HANDLE;
@@ -408,7 +412,8 @@ private:
 
 Scene load_scene(const Options& o) {
     Scene s = load_gltf(o.scene, LoadOptions{o.camera});
-    for (const auto& w : s.warnings) std::fprintf(stderr, "drt: warning: %s\n", w.c_str());
+    for (const auto& w : s.warnings)
+        std::fprintf(stderr, "drt: warning: %s\n", w.c_str());
     return s;
 }
 
@@ -433,8 +438,8 @@ Viewer::Viewer(const Options& o)
     if (scene_.bounds_lo.x <= scene_.bounds_hi.x)
         diagonal_ = std::max(1e-6f, glm::length(scene_.bounds_hi - scene_.bounds_lo));
     const Camera& c = scene_.camera;
-    camera_ = {c.position, c.right, c.up, c.forward, c.position, c.aperture_radius,
-               c.focus_distance};
+    camera_ = {c.position,        c.right,         c.up, c.forward, c.position,
+               c.aperture_radius, c.focus_distance};
     glm::vec3 centre = 0.5f * (scene_.bounds_lo + scene_.bounds_hi);
     float d = glm::dot(centre - c.position, c.forward);
     camera_.pivot = c.position + c.forward * (d > 0.0f ? d : 0.5f * diagonal_);
@@ -480,7 +485,8 @@ Viewer::~Viewer() {
 
 void Viewer::print_help() const {
     std::printf("drt view keys:\n");
-    for (const KeyHelp& k : KEYS) std::printf("  %-20s %s\n", k.keys, k.what);
+    for (const KeyHelp& k : KEYS)
+        std::printf("  %-20s %s\n", k.keys, k.what);
     std::fflush(stdout);
 }
 
@@ -488,28 +494,48 @@ void Viewer::on_key(int key, int mods) {
     const bool ctrl = mods & GLFW_MOD_CONTROL;
     const float step = FLY_STEP * diagonal_;
     switch (key) {
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window_.handle, GLFW_TRUE); return;
-    case GLFW_KEY_H: print_help(); return;
+    case GLFW_KEY_ESCAPE:
+        glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
+        return;
+    case GLFW_KEY_H:
+        print_help();
+        return;
     case GLFW_KEY_R:
         std::printf("drt view: restart\n");
         restart_ = true;
         break;
     case GLFW_KEY_S:
-        if (ctrl) save();
-        else fly(-step * camera_.forward);
+        if (ctrl)
+            save();
+        else
+            fly(-step * camera_.forward);
         return;
-    case GLFW_KEY_W: fly(step * camera_.forward); return;
-    case GLFW_KEY_A: fly(-step * camera_.right); return;
-    case GLFW_KEY_D: fly(step * camera_.right); return;
-    case GLFW_KEY_Q: fly(-step * camera_.up); return;
-    case GLFW_KEY_E: fly(step * camera_.up); return;
-    case GLFW_KEY_F: focus_at_cursor(); return;
+    case GLFW_KEY_W:
+        fly(step * camera_.forward);
+        return;
+    case GLFW_KEY_A:
+        fly(-step * camera_.right);
+        return;
+    case GLFW_KEY_D:
+        fly(step * camera_.right);
+        return;
+    case GLFW_KEY_Q:
+        fly(-step * camera_.up);
+        return;
+    case GLFW_KEY_E:
+        fly(step * camera_.up);
+        return;
+    case GLFW_KEY_F:
+        focus_at_cursor();
+        return;
     case GLFW_KEY_LEFT_BRACKET:
     case GLFW_KEY_RIGHT_BRACKET: {
         float first = APERTURE_FIRST * diagonal_;
         float& a = camera_.aperture;
-        if (key == GLFW_KEY_RIGHT_BRACKET) a = a > 0.0f ? a * APERTURE_STEP : first;
-        else a = a / APERTURE_STEP < first * 0.999f ? 0.0f : a / APERTURE_STEP;
+        if (key == GLFW_KEY_RIGHT_BRACKET)
+            a = a > 0.0f ? a * APERTURE_STEP : first;
+        else
+            a = a / APERTURE_STEP < first * 0.999f ? 0.0f : a / APERTURE_STEP;
         std::printf("drt view: aperture radius %g%s\n", a, a > 0.0f ? "" : " (pinhole)");
         restart_ = true;
         break;
@@ -518,8 +544,8 @@ void Viewer::on_key(int key, int mods) {
     case GLFW_KEY_KP_SUBTRACT:
     case GLFW_KEY_EQUAL:
     case GLFW_KEY_KP_ADD:
-        exposure_ += (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) ? -EXPOSURE_STEP
-                                                                           : EXPOSURE_STEP;
+        exposure_ +=
+            (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) ? -EXPOSURE_STEP : EXPOSURE_STEP;
         std::printf("drt view: exposure %+.1f EV\n", exposure_);
         redraw_ = true;
         break;
@@ -574,15 +600,17 @@ void Viewer::on_cursor(double x, double y) {
     cursor_x_ = x;
     cursor_y_ = y;
     if (dx == 0.0f && dy == 0.0f) return;
-    if (orbiting_) orbit(dx, dy);
-    else if (panning_) pan(dx, dy);
+    if (orbiting_)
+        orbit(dx, dy);
+    else if (panning_)
+        pan(dx, dy);
 }
 
 void Viewer::on_scroll(double dy) {
     ViewCamera& c = camera_;
     float dist = glm::length(c.pivot - c.position);
-    float next = std::max(MIN_PIVOT_DISTANCE * diagonal_,
-                          dist * std::pow(DOLLY_PER_WHEEL_STEP, float(dy)));
+    float next =
+        std::max(MIN_PIVOT_DISTANCE * diagonal_, dist * std::pow(DOLLY_PER_WHEEL_STEP, float(dy)));
     c.position = c.pivot - c.forward * next;
     restart_ = true;
 }
@@ -604,7 +632,8 @@ void Viewer::orbit(float dx, float dy) {
 void Viewer::pan(float dx, float dy) {
     ViewCamera& c = camera_;
     // The pivot's plane follows the cursor: one pixel there spans this many scene units.
-    float per_pixel = glm::length(c.pivot - c.position) * 2.0f * std::tan(0.5f * scene_.camera.yfov) /
+    float per_pixel = glm::length(c.pivot - c.position) * 2.0f *
+                      std::tan(0.5f * scene_.camera.yfov) /
                       float(std::max(1u, swapchain_.extent.height));
     glm::vec3 move = (-dx * c.right + dy * c.up) * per_pixel;
     c.position += move;
@@ -646,8 +675,8 @@ void Viewer::focus_at_cursor() {
 void Viewer::save() {
     if (!renderer_) return;
     std::string exr = !o_.out.empty() ? o_.out : next_free_path("drt-view", ".exr");
-    std::string png = !o_.png.empty() ? o_.png
-                                      : std::filesystem::path(exr).replace_extension(".png").string();
+    std::string png =
+        !o_.png.empty() ? o_.png : std::filesystem::path(exr).replace_extension(".png").string();
     try {
         Image image{renderer_->globals().width, renderer_->globals().height, renderer_->image()};
         write_exr(exr, image);
@@ -722,9 +751,9 @@ gpu::SceneGlobals Viewer::globals(uint32_t width, uint32_t height) const {
 void Viewer::apply_changes() {
     const VkExtent2D e = swapchain_.extent;
     uint32_t f = features();
-    if (renderer_ && (renderer_->globals().width != e.width ||
-                      renderer_->globals().height != e.height || renderer_sampler_ != sampler_ ||
-                      renderer_features_ != f))
+    if (renderer_ &&
+        (renderer_->globals().width != e.width || renderer_->globals().height != e.height ||
+         renderer_sampler_ != sampler_ || renderer_features_ != f))
         rebuild_ = true;
     if (rebuild_) {
         // A new size, sampler (a specialization constant) or feature set: a new Renderer, the
@@ -737,23 +766,30 @@ void Viewer::apply_changes() {
         flat_.features = saved;
         renderer_sampler_ = sampler_;
         renderer_features_ = f;
-        pixels_ = vk::Buffer(ctx_, uint64_t(e.width) * e.height * 4,
-                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "display pixels");
-        pixels_.fill_zero(); // black where nothing was sampled yet
+        if (pixels_extent_.width != e.width || pixels_extent_.height != e.height) {
+            // Same size (a new sampler, lens): the old pixels stay until new samples cover them.
+            pixels_ = vk::Buffer(ctx_, uint64_t(e.width) * e.height * 4,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "display pixels");
+            pixels_.fill_zero(); // black where nothing was sampled yet
+            pixels_extent_ = e;
+        }
         bind_display();
         bands_ = (e.height + BAND_ROWS - 1) / BAND_ROWS;
         // Bit-reversed band order: any prefix of it is spread evenly over the image.
         uint32_t bits = 0;
-        while ((1u << bits) < bands_) ++bits;
+        while ((1u << bits) < bands_)
+            ++bits;
         order_.clear();
         for (uint32_t i = 0; i < (1u << bits); ++i) {
             uint32_t r = 0;
-            for (uint32_t b = 0; b < bits; ++b) r |= ((i >> b) & 1u) << (bits - 1 - b);
+            for (uint32_t b = 0; b < bits; ++b)
+                r |= ((i >> b) & 1u) << (bits - 1 - b);
             if (r < bands_) order_.push_back(r * BAND_ROWS);
         }
     } else if (restart_) {
         renderer_->set_globals(globals());
-        if (preview_) preview_->set_globals(globals(preview_extent().width, preview_extent().height));
+        if (preview_)
+            preview_->set_globals(globals(preview_extent().width, preview_extent().height));
     }
     if (rebuild_ || restart_) {
         done_ = 0;
@@ -769,7 +805,8 @@ void Viewer::apply_changes() {
 // The bands of a pass over every row.
 std::vector<uint32_t> full_pass(uint32_t height) {
     std::vector<uint32_t> starts;
-    for (uint32_t y = 0; y < height; y += FULL_PASS_ROWS) starts.push_back(y);
+    for (uint32_t y = 0; y < height; y += FULL_PASS_ROWS)
+        starts.push_back(y);
     return starts;
 }
 
@@ -793,8 +830,8 @@ double Viewer::render_slice() {
         if (!preview_) {
             uint32_t saved = flat_.features;
             flat_.features = renderer_features_;
-            preview_ = std::make_unique<Renderer>(ctx_, flat_, globals(p.width, p.height),
-                                                  sampler_);
+            preview_ =
+                std::make_unique<Renderer>(ctx_, flat_, globals(p.width, p.height), sampler_);
             flat_.features = saved;
             bind_display();
         }
@@ -811,8 +848,7 @@ double Viewer::render_slice() {
         uint32_t band = uint32_t(done_ % bands_);
         if (band == 0 && end - done_ >= bands_) { // whole samples: all rows in one pass
             uint32_t k = uint32_t(std::min<uint64_t>((end - done_) / bands_, MAX_SAMPLES_PER_PASS));
-            renderer_->render_bands(sample, k, full_pass(swapchain_.extent.height),
-                                    FULL_PASS_ROWS);
+            renderer_->render_bands(sample, k, full_pass(swapchain_.extent.height), FULL_PASS_ROWS);
             done_ += uint64_t(k) * bands_;
         } else { // part of one sample: the next bands in order_
             uint32_t n = uint32_t(std::min<uint64_t>(end - done_, bands_ - band));
@@ -833,14 +869,16 @@ double Viewer::render_slice() {
 Viewer::Presented Viewer::present(bool read_back) {
     VkDevice dev = ctx_.device;
     uint32_t index = 0;
-    VkResult r =
-        vkAcquireNextImageKHR(dev, swapchain_.handle, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+    VkResult r = vkAcquireNextImageKHR(dev, swapchain_.handle, UINT64_MAX, acquired_,
+                                       VK_NULL_HANDLE, &index);
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_ERROR_SURFACE_LOST_KHR) {
         (r == VK_ERROR_OUT_OF_DATE_KHR ? stale_ : lost_) = true;
         return Presented::Retry;
     }
-    if (r == VK_SUBOPTIMAL_KHR) stale_ = true; // still usable: present, then recreate
-    else vk::check(r, "vkAcquireNextImageKHR");
+    if (r == VK_SUBOPTIMAL_KHR)
+        stale_ = true; // still usable: present, then recreate
+    else
+        vk::check(r, "vkAcquireNextImageKHR");
 
     const VkExtent2D e = swapchain_.extent;
     VkImage image = swapchain_.images[index];
@@ -849,8 +887,14 @@ Viewer::Presented Viewer::present(bool read_back) {
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vk::check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
     const VkExtent2D pe = preview_extent();
-    gpu::DisplayParams p{e.width,  e.height, std::exp2(exposure_), swapchain_.swap_rb ? 1u : 0u,
-                         pe.width, pe.height, preview_ready_ ? PREVIEW_DIVISOR : 0u, 0u};
+    gpu::DisplayParams p{e.width,
+                         e.height,
+                         std::exp2(exposure_),
+                         swapchain_.swap_rb ? 1u : 0u,
+                         pe.width,
+                         pe.height,
+                         preview_ready_ ? PREVIEW_DIVISOR : 0u,
+                         0u};
     display_->dispatch(cmd_, &p, (e.width + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
                        (e.height + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
     vk::compute_barrier(cmd_);
@@ -887,8 +931,8 @@ Viewer::Presented Viewer::present(bool read_back) {
         VkMemoryBarrier host{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
         host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0,
-                             1, &host, 0, nullptr, 0, nullptr);
+        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                             &host, 0, nullptr, 0, nullptr);
     }
     layout(now, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
            read_back ? VK_ACCESS_TRANSFER_READ_BIT : VK_ACCESS_TRANSFER_WRITE_BIT, 0,
@@ -915,9 +959,12 @@ Viewer::Presented Viewer::present(bool read_back) {
     r = vkQueuePresentKHR(ctx_.queue, &pi);
     vk::check(vkWaitForFences(dev, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
     vk::check(vkResetFences(dev, 1, &fence_), "vkResetFences");
-    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) stale_ = true;
-    else if (r == VK_ERROR_SURFACE_LOST_KHR) lost_ = true;
-    else vk::check(r, "vkQueuePresentKHR");
+    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR)
+        stale_ = true;
+    else if (r == VK_ERROR_SURFACE_LOST_KHR)
+        lost_ = true;
+    else
+        vk::check(r, "vkQueuePresentKHR");
     return Presented::Shown;
 }
 
@@ -928,7 +975,8 @@ void Viewer::write_screenshot() {
     // buffer they were copied from.
     (swapchain_.readable ? readback_ : pixels_).download(rgba.data(), rgba.size());
     if (swapchain_.swap_rb)
-        for (size_t i = 0; i < rgba.size(); i += 4) std::swap(rgba[i], rgba[i + 2]);
+        for (size_t i = 0; i < rgba.size(); i += 4)
+            std::swap(rgba[i], rgba[i + 2]);
     write_png_rgba8(o_.screenshot, e.width, e.height, rgba);
     std::printf("drt view: screenshot %s (%ux%u, %.1f spp)\n", o_.screenshot.c_str(), e.width,
                 e.height, double(done_) / bands_);
@@ -939,12 +987,14 @@ void Viewer::update_title(double frame_seconds) {
     double mrays = seconds > 0.0 ? double(renderer_->total_rays()) / seconds * 1e-6 : 0.0;
     const uint64_t total = target_band_samples();
     char spp[64];
-    if (total / bands_ >= MAX_SPP) std::snprintf(spp, sizeof(spp), "%.1f spp", double(done_) / bands_);
-    else std::snprintf(spp, sizeof(spp), "%.1f/%u spp", double(done_) / bands_, uint32_t(total / bands_));
+    if (total / bands_ >= MAX_SPP)
+        std::snprintf(spp, sizeof(spp), "%.1f spp", double(done_) / bands_);
+    else
+        std::snprintf(spp, sizeof(spp), "%.1f/%u spp", double(done_) / bands_,
+                      uint32_t(total / bands_));
     char title[512];
-    std::snprintf(title, sizeof(title), "drt - %s - %.0f ms/frame - %.2f Mrays/s - %s - %s",
-                  spp, frame_seconds * 1e3, mrays, sampler_name(sampler_),
-                  ctx_.device_name().c_str());
+    std::snprintf(title, sizeof(title), "drt - %s - %.0f ms/frame - %.2f Mrays/s - %s - %s", spp,
+                  frame_seconds * 1e3, mrays, sampler_name(sampler_), ctx_.device_name().c_str());
     glfwSetWindowTitle(window_.handle, title);
 }
 
@@ -957,8 +1007,10 @@ int Viewer::run() {
     bool idle = false;
     while (!glfwWindowShouldClose(window_.handle)) {
         // Nothing to add and nothing to show: sleep until an event (no busy loop).
-        if (idle && o_.frames == 0) glfwWaitEvents();
-        else glfwPollEvents();
+        if (idle && o_.frames == 0)
+            glfwWaitEvents();
+        else
+            glfwPollEvents();
         if (glfwWindowShouldClose(window_.handle)) break;
         if (glfwGetWindowAttrib(window_.handle, GLFW_ICONIFIED)) { // minimised: nothing to show
             glfwWaitEvents();
@@ -992,13 +1044,14 @@ int Viewer::run() {
             continue;
         }
         redraw_ = false;
-        frame_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        frame_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (adding) update_title(frame_seconds);
         if (done_ >= target_band_samples() && !reported_) {
             reported_ = true;
             update_title(frame_seconds);
-            double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_)
-                           .count();
+            double s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
             std::printf("drt view: #%u done: %u spp in %.2f s\n", accumulation_,
                         uint32_t(done_ / bands_), s);
             std::fflush(stdout);

@@ -68,7 +68,7 @@ Shell shell(const std::string& cmd) {
 
 // An X server of our own on a free display (Xvfb -displayfd picks it), killed at the end.
 class Xvfb {
-public:
+  public:
     Xvfb() {
         int fds[2];
         if (::pipe(fds) != 0) return;
@@ -87,7 +87,8 @@ public:
         std::string number;
         pollfd p{fds[0], POLLIN, 0};
         char c;
-        while (::poll(&p, 1, 10000) > 0 && ::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+        while (::poll(&p, 1, 10000) > 0 && ::read(fds[0], &c, 1) == 1 && c != '\n')
+            number += c;
         ::close(fds[0]);
         if (!number.empty()) display = ":" + number;
     }
@@ -101,12 +102,12 @@ public:
     Xvfb& operator=(const Xvfb&) = delete;
     std::string env() const { return "DISPLAY=" + display + " "; }
     std::string display; // empty: Xvfb did not start
-private:
+  private:
     pid_t pid_ = -1;
 };
 
-#define REQUIRE_XVFB(x)                                                                          \
-    Xvfb x;                                                                                      \
+#define REQUIRE_XVFB(x)                                                                            \
+    Xvfb x;                                                                                        \
     ASSERT_FALSE(x.display.empty()) << "Xvfb did not start (tools/setup installs xvfb)"
 
 struct Rgba8 {
@@ -141,11 +142,13 @@ Rgba8 read_xwd(const std::string& bytes) {
     for (uint32_t y = 0; y < height; ++y)
         for (uint32_t x = 0; x < width; ++x) {
             const unsigned char* b = base + size_t(y) * line + 4 * x;
-            uint32_t v = byte_order == 0 ? uint32_t(b[0]) | b[1] << 8 | b[2] << 16 | uint32_t(b[3]) << 24
-                                         : uint32_t(b[0]) << 24 | b[1] << 16 | b[2] << 8 | b[3];
+            uint32_t v = byte_order == 0
+                             ? uint32_t(b[0]) | b[1] << 8 | b[2] << 16 | uint32_t(b[3]) << 24
+                             : uint32_t(b[0]) << 24 | b[1] << 16 | b[2] << 8 | b[3];
             for (int c = 0; c < 3; ++c) {
                 uint32_t m = masks[c], shift = 0;
-                while (m && !(m & 1u)) m >>= 1, ++shift;
+                while (m && !(m & 1u))
+                    m >>= 1, ++shift;
                 im.px[4 * (size_t(y) * width + x) + c] = uint8_t((v >> shift) & 0xffu);
             }
             im.px[4 * (size_t(y) * width + x) + 3] = 255;
@@ -189,14 +192,14 @@ double stddev_rgb(const Rgba8& a) {
 Rgba8 reference(const std::string& extra = "") {
     std::string exr = scratch("ref.exr"), png = scratch("ref.png");
     Shell r = shell(std::string(DRT_BINARY) + " render " + scene + view_args + extra + " --out " +
-                  exr + " --png " + png);
+                    exr + " --png " + png);
     EXPECT_EQ(r.code, 0) << r.err;
     return read_png(png);
 }
 
 TEST(Viewer, NoDisplayFailsWithOneLine) {
     Shell r = shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(DRT_BINARY) + " view " +
-                  scene + view_args);
+                    scene + view_args);
     EXPECT_NE(r.code, 0);
     EXPECT_NE(r.code, 128) << "crashed";
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -210,8 +213,8 @@ TEST(Viewer, ScriptedScreenshotMatchesRender) {
     fs::remove(shot);
     // 8 spp over 5 frames: frames add parts of samples (bands of rows), which must not change
     // the image.
-    Shell r = shell(x.env() + DRT_BINARY + " view " + scene + view_args + " --frames 5 --screenshot " +
-                  shot);
+    Shell r = shell(x.env() + DRT_BINARY + " view " + scene + view_args +
+                    " --frames 5 --screenshot " + shot);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
     Rgba8 viewer = read_png(shot);
@@ -234,7 +237,7 @@ TEST(Viewer, ScriptedScreenshotMatchesRender) {
 
 // One interactive session driven by xdotool, as a person would use it.
 class Session {
-public:
+  public:
     Session(const Xvfb& x, const std::string& args) : env_(x.env()) {
         out_ = scratch("session.out");
         err_ = scratch("session.err");
@@ -313,7 +316,7 @@ public:
         return exited_ ? code_ : -1;
     }
 
-private:
+  private:
     std::string env_, out_, err_, window_;
     pid_t pid_ = -1;
     bool exited_ = false;
