@@ -45,12 +45,14 @@ int run_render(const Options& o) {
     settings.sampler = o.sampler;
     settings.max_bounces = o.max_bounces;
     settings.seed = o.seed;
+    settings.light_samples = o.light_samples;
 
     vk::Context ctx(vk::ContextOptions{o.device, o.validate, {}, {}});
     FlatScene flat = flatten(scene);
     if (flat.bvh.depth > gpu::BVH_STACK_SIZE)
         throw Error("BVH too deep for the traversal stack");
-    Renderer renderer(ctx, flat, make_globals(scene, flat, settings), o.sampler);
+    Renderer renderer(ctx, flat, make_globals(scene, flat, settings), o.sampler,
+                      o.light_samples);
 
     // Progress on stderr, once the render has run a second.
     bool shown = false;

@@ -16,6 +16,7 @@ std::string usage() {
            "  drt render SCENE.gltf --out IMAGE.exr [--spp N] [--width W] [--height H]\n"
            "             [--sampler random|regular|jittered|adaptive|sobol] [--max-bounces B]\n"
            "             [--seed S] [--camera NAME] [--stats STATS.json] [--png PREVIEW.png]\n"
+           "             [--light-samples N]\n"
            "             [--exposure EV] [--device SUBSTRING] [--validate]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n";
@@ -82,6 +83,7 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--height") o.height = parse_uint(a, value(), 1, MAX_IMAGE_SIZE);
         else if (a == "--max-bounces") o.max_bounces = parse_uint(a, value(), 0, MAX_BOUNCES);
         else if (a == "--seed") o.seed = parse_uint(a, value(), 0, UINT32_MAX);
+        else if (a == "--light-samples") o.light_samples = parse_uint(a, value(), 0, 64);
         else if (a == "--frames") o.frames = parse_uint(a, value(), 1, 1u << 20);
         else if (a == "--exposure") o.exposure = parse_float(a, value(), -32.0f, 32.0f);
         else if (a == "--validate") o.validate = true;

@@ -24,6 +24,7 @@ struct Options {
     uint32_t sampler = 2; // gpu::SAMPLER_JITTERED
     uint32_t max_bounces = 8;
     uint32_t seed = 0;
+    uint32_t light_samples = 1; // --light-samples N: area-light samples per hit, 0 = BSDF only
     uint32_t frames = 0; // --frames N (view, scripted)
     float exposure = 0.0f; // --exposure EV for PNG previews and the viewer
     bool validate = false; // --validate: Vulkan validation layers on

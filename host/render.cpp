@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace drt {
@@ -18,6 +19,14 @@ namespace drt {
 constexpr uint32_t TILE = 256;
 // Wall time a pass aims at: short enough for progress reports and watchdogs.
 constexpr double PASS_TARGET_SECONDS = 0.5;
+// Mesa's llvmpipe (lavapipe) ends every loop of a shader invocation once all its loops
+// together have run LP_MAX_TGSI_LOOP_ITERATIONS = 65535 times (gallivm/lp_bld_limits.h:
+// "shared between every loop"), so a kernel looping over many samples would silently drop the
+// later ones. The kernel therefore counts its loop iterations, stops before the budget runs
+// out and reports the pixels it left behind (STAT_PIXELS_BEHIND); the pass then dispatches
+// again, and each pixel resumes at its own sample count. The largest count seen is kept, so a
+// single over-long path is noticed too (STAT_LOOP_ITERATIONS).
+constexpr uint32_t LAVAPIPE_LOOP_LIMIT = 65535;
 
 static float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
@@ -247,12 +256,13 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
 }
 
 Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
-                   uint32_t sampler)
+                   uint32_t sampler, uint32_t light_samples)
     : ctx_(ctx), globals_(globals), buffers_(upload_scene(ctx, flat, globals)) {
     pipeline_ = std::make_unique<vk::ComputePipeline>(
         ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
         render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
-        std::vector<uint32_t>{flat.features, sampler});
+        std::vector<uint32_t>{flat.features, sampler, light_samples,
+                              ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
     for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
     if (ctx.timestamp_period_ns() > 0.0) {
         VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
@@ -292,6 +302,14 @@ void Renderer::render_bands(uint32_t first_sample, uint32_t samples,
 
 void Renderer::pass(uint32_t first_sample, uint32_t samples,
                     std::span<const uint32_t> band_starts, uint32_t band_rows) {
+    // Again until no pixel is behind (see LAVAPIPE_LOOP_LIMIT); each round makes progress,
+    // since an invocation always finishes at least one sample.
+    while (dispatch_round(first_sample, samples, band_starts, band_rows) > 0) {
+    }
+}
+
+uint32_t Renderer::dispatch_round(uint32_t first_sample, uint32_t samples,
+                                  std::span<const uint32_t> band_starts, uint32_t band_rows) {
     VkCommandBuffer cmd = ctx_.begin_commands();
     // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every
     // pass and the host keeps the 64-bit totals.
@@ -338,6 +356,17 @@ void Renderer::pass(uint32_t first_sample, uint32_t samples,
     buffers_[gpu::BINDING_STATS].download(counts, sizeof(counts));
     primary_rays_ += counts[gpu::STAT_PRIMARY_RAYS];
     total_rays_ += counts[gpu::STAT_TOTAL_RAYS];
+    max_loop_iterations_ = std::max(max_loop_iterations_, counts[gpu::STAT_LOOP_ITERATIONS]);
+    if (!loop_warning_ && max_loop_iterations_ >= gpu::LOOP_BUDGET &&
+        ctx_.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        loop_warning_ = true;
+        std::fprintf(stderr,
+                     "drt: warning: one sample ran %u loop iterations, near lavapipe's limit of "
+                     "%u per invocation; its paths may be cut short (fewer --max-bounces "
+                     "helps)\n",
+                     max_loop_iterations_, LAVAPIPE_LOOP_LIMIT);
+    }
+    return counts[gpu::STAT_PIXELS_BEHIND];
 }
 
 void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress) {

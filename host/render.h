@@ -24,6 +24,7 @@ struct RenderSettings {
     uint32_t sampler = gpu::SAMPLER_JITTERED;
     uint32_t max_bounces = 8;
     uint32_t seed = 0;
+    uint32_t light_samples = 1; // area-light samples per diffuse hit; 0: BSDF sampling only
 };
 
 // Everything the kernel reads, as flat arrays.
@@ -59,7 +60,7 @@ struct Progress {
 class Renderer {
 public:
     Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
-             uint32_t sampler);
+             uint32_t sampler, uint32_t light_samples = 1);
 
     void reset(); // zero the accumulation and the ray counters
     // New camera, bounces, ... for the same scene and image size (the viewer); resets.
@@ -81,6 +82,9 @@ public:
     uint32_t samples_done() const { return samples_done_; }
     uint64_t primary_rays() const { return primary_rays_; }
     uint64_t total_rays() const { return total_rays_; }
+    // lavapipe: the most loop iterations one sample cost a subgroup (summed over its lanes);
+    // elsewhere the most one invocation ran. See LAVAPIPE_LOOP_LIMIT in render.cpp.
+    uint32_t max_loop_iterations() const { return max_loop_iterations_; }
     double device_seconds() const { return device_seconds_; }
     const gpu::SceneGlobals& globals() const { return globals_; }
     vk::Buffer& buffer(uint32_t binding) { return buffers_.at(binding); }
@@ -96,7 +100,11 @@ private:
     VkQueryPool queries_ = VK_NULL_HANDLE;
     uint32_t samples_done_ = 0;
     uint64_t primary_rays_ = 0;
+    uint32_t dispatch_round(uint32_t first_sample, uint32_t samples,
+                            std::span<const uint32_t> band_starts, uint32_t band_rows);
     uint64_t total_rays_ = 0;
+    uint32_t max_loop_iterations_ = 0;
+    bool loop_warning_ = false;
     double device_seconds_ = 0.0;
 
 public:

@@ -1,5 +1,5 @@
 // bindings.glsl — the descriptor set of the render kernels, declared from layout.h's binding
-// numbers. render.comp and the shader unit tests include it, so both read the scene exactly
+// numbers, and the little state every kernel invocation keeps (loop_iterations). render.comp and the shader unit tests include it, so both read the scene exactly
 // the way the host (host/render.cpp) uploads it.
 #ifndef DRT_BINDINGS_GLSL
 #define DRT_BINDINGS_GLSL
@@ -8,6 +8,8 @@
 
 layout(constant_id = 0) const uint FEATURES = 0u;
 layout(constant_id = 1) const uint SAMPLER = 2u;
+layout(constant_id = 2) const uint LIGHT_SAMPLES = 1u;
+layout(constant_id = 3) const bool LOOP_BUDGETED = false; // lavapipe's loop limit applies
 
 const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
 const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;
@@ -31,5 +33,10 @@ layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 layout(std430, binding = BINDING_MOTION_TRACKS) readonly buffer Tracks { MotionTrack tracks[]; };
 layout(std430, binding = BINDING_MOTION_KEYS) readonly buffer Keys { MotionKey motion_keys[]; };
+
+// Loop iterations this invocation has run, counted by every loop of the kernels: lavapipe
+// ends all loops of an invocation after 65535 in total, so the render kernel stops in time
+// (layout.h, LOOP_BUDGET).
+uint loop_iterations = 0u;
 
 #endif

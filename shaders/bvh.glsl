@@ -7,6 +7,7 @@
 
 #include "intersect.glsl"
 #include "motion.glsl"
+#include "sampling.glsl"
 
 struct Hit {
     float t;
@@ -54,9 +55,11 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
     uint sp = 0u;
     uint node = 0u;
     while (true) {
+        loop_iterations++;
         BvhNode n = nodes[node];
         if (n.count > 0u) {
             for (uint i = 0u; i < n.count; ++i) {
+                loop_iterations++;
                 if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, hit) && any_hit)
                     return true;
             }

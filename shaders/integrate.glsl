@@ -74,13 +74,15 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
     return sh;
 }
 
-// Direct light at a diffuse vertex: one area-light sample and every punctual light, each with
-// a shadow ray. n is the shading normal and ng the geometric normal, both facing the viewer.
+// Direct light at a diffuse vertex: LIGHT_SAMPLES area-light samples and every punctual light,
+// each with a shadow ray. n is the shading normal and ng the geometric normal, both facing the
+// viewer. With n light samples, MIS weighs the light strategy by n * pdf (Veach 9.2.4).
 vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, inout Sampler s,
                   inout uint rays) {
     vec3 result = vec3(0.0);
     vec3 origin = offset_ray(p, ng);
-    if (HAS_AREA_LIGHTS && globals.num_lights > 0u) {
+    for (uint k = 0u; HAS_AREA_LIGHTS && k < LIGHT_SAMPLES && globals.num_lights > 0u; ++k) {
+        loop_iterations++;
         LightSample ls = sample_area_light(p, time, s);
         float cos_s = dot(n, ls.dir);
         if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
@@ -88,13 +90,14 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, inout Sample
             Ray shadow = Ray(origin, ls.dir, time);
             if (!occluded(shadow, 0.0, ls.dist * (1.0 - 1e-4))) {
                 float bsdf_pdf = cos_s / PI;
-                float w = power_heuristic(ls.pdf, bsdf_pdf);
-                result += (albedo / PI) * ls.radiance * cos_s * w / ls.pdf;
+                float w = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf);
+                result += (albedo / PI) * ls.radiance * cos_s * w / (float(LIGHT_SAMPLES) * ls.pdf);
             }
         }
     }
     if (HAS_PUNCTUAL_LIGHTS) {
         for (uint i = 0u; i < globals.num_punctual; ++i) {
+            loop_iterations++;
             LightSample ls = sample_punctual(i, p, time);
             float cos_s = dot(n, ls.dir);
             if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
@@ -115,6 +118,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
     float prev_pdf = 0.0; // solid-angle pdf of the diffuse direction that led here
     vec3 prev_p = ray.origin;
     for (uint depth = 0u;; ++depth) {
+        loop_iterations++;
         Hit hit;
         rays++;
         if (!trace_closest(ray, 0.0, 1e30, hit)) {
@@ -130,7 +134,10 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         if (HAS_AREA_LIGHTS && sh.light != NONE &&
             (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
             float w = 1.0;
-            if (!specular) w = power_heuristic(prev_pdf, area_light_pdf(sh.light, hit.prim, prev_p, sh.p, ray.time));
+            if (!specular && LIGHT_SAMPLES > 0u)
+                w = power_heuristic(prev_pdf, float(LIGHT_SAMPLES) *
+                                                  area_light_pdf(sh.light, hit.prim, prev_p, sh.p,
+                                                                 ray.time));
             L += beta * m.emission.rgb * w;
         }
         if (depth >= globals.max_bounces) break;

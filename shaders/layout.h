@@ -52,6 +52,8 @@ DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
 DRT_CONST uint SPEC_SAMPLER = 1;
+DRT_CONST uint SPEC_LIGHT_SAMPLES = 2; // area-light samples per diffuse hit; 0: BSDF sampling only
+DRT_CONST uint SPEC_LOOP_BUDGETED = 3; // 1 on lavapipe (CPU devices): see LOOP_BUDGET
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
 DRT_CONST uint SAMPLER_RANDOM = 0;
@@ -73,7 +75,15 @@ DRT_CONST uint NONE = 0xffffffffu;
 // Ray counters in the STATS buffer.
 DRT_CONST uint STAT_PRIMARY_RAYS = 0;
 DRT_CONST uint STAT_TOTAL_RAYS = 1;
-DRT_CONST uint STAT_COUNT = 2;
+DRT_CONST uint STAT_LOOP_ITERATIONS = 2; // lavapipe: the costliest sample's loop count
+DRT_CONST uint STAT_PIXELS_BEHIND = 3;   // pixels that stopped short of the dispatch's samples
+DRT_CONST uint STAT_COUNT = 4;
+
+// The loop budget of one kernel invocation on lavapipe, which stops all loops of an invocation
+// after 65535 iterations in total (see host/render.cpp): a subgroup starts another sample only
+// while its lanes' summed loop counts plus twice its costliest sample stay below this. Every
+// loop in the kernels counts its iterations in loop_iterations (bindings.glsl).
+DRT_CONST uint LOOP_BUDGET = 60000;
 
 // ---- Geometry ---------------------------------------------------------------------------------
 

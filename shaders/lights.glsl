@@ -21,6 +21,7 @@ uint pick_light(float u) {
     uint lo = 0u;
     uint hi = globals.num_lights - 1u;
     while (lo < hi) {
+        loop_iterations++;
         uint mid = (lo + hi) / 2u;
         if (u < lights[mid].cdf) hi = mid;
         else lo = mid + 1u;

@@ -1,8 +1,11 @@
 // render.comp — the render kernel: each invocation is one pixel of the dispatch's tile and adds
 // samples [sample_start, sample_start + sample_count) of it to the accumulation buffer. The
-// pixel filter is the box: the image is sum / count (host/render.cpp divides).
+// pixel filter is the box: the image is sum / count (host/render.cpp divides). An invocation
+// stops early when its loop budget runs low and the host dispatches again (LOOP_BUDGET).
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_vote : require
 
 #include "bindings.glsl"
 
@@ -30,11 +33,34 @@ void main() {
     if (px.x >= globals.width || px.y >= globals.height) return;
     uint pixel = px.y * globals.width + px.x;
 
-    vec3 sum = vec3(0.0);
+    // The pixel resumes at its own count: normally sample_start, more if an earlier round of
+    // this pass already added some (see LOOP_BUDGET).
+    uint first = max(uint(accum[2u * pixel].w), params.sample_start);
+    uint last = params.sample_start + params.sample_count;
+    // Compensated (Kahan) sum within the dispatch too, which may add thousands of samples.
+    precise vec3 sum = vec3(0.0);
+    precise vec3 carry = vec3(0.0);
     uint rays = 0u;
-    for (uint i = 0u; i < params.sample_count; ++i) {
-        Sampler s = make_sampler(pixel, params.sample_start + i, globals.seed, globals.strata,
-                                 globals.strata_x, globals.strata_y);
+    uint done = 0u;
+    // lavapipe runs a subgroup's invocations as SIMD lanes and counts a loop iteration whenever
+    // any lane iterates, so the subgroup's sum of per-lane counts bounds its count. With
+    // LOOP_BUDGETED the loop runs in step across the subgroup and stops, for all its lanes,
+    // before that sum could pass LOOP_BUDGET; `costliest` is the largest such sum one sample
+    // has cost so far.
+    uint costliest = 0u;
+    for (uint index = first;; ++index) {
+        loop_iterations++;
+        bool more = index < last;
+        if (LOOP_BUDGETED) {
+            if (!subgroupAny(more)) break;
+            if (subgroupAdd(loop_iterations) + 2u * costliest > LOOP_BUDGET) break;
+        } else if (!more) {
+            break;
+        }
+        uint before = loop_iterations;
+        if (more) {
+            Sampler s = make_sampler(pixel, index, globals.seed, globals.strata, globals.strata_x,
+                                 globals.strata_y);
         vec2 film = vec2(px) + next_pixel_2d(s);
         vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
         float time = globals.shutter_open;
@@ -44,9 +70,17 @@ void main() {
         // A NaN or infinite sample would poison the pixel for good; it marks a bug, and is
         // dropped (counted as black) rather than kept.
         if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
-        sum += L;
+        precise vec3 y = L - carry;
+        precise vec3 t = sum + y;
+        carry = (t - sum) - y;
+        sum = t;
+        done++;
+        }
+        if (LOOP_BUDGETED) costliest = max(costliest, subgroupAdd(loop_iterations - before));
     }
-    accumulate(pixel, vec4(sum, float(params.sample_count)));
-    atomicAdd(stats[STAT_PRIMARY_RAYS], params.sample_count);
+    if (done > 0u) accumulate(pixel, vec4(sum, float(done)));
+    if (first + done < last) atomicAdd(stats[STAT_PIXELS_BEHIND], 1u);
+    atomicAdd(stats[STAT_PRIMARY_RAYS], done);
     atomicAdd(stats[STAT_TOTAL_RAYS], rays);
+    atomicMax(stats[STAT_LOOP_ITERATIONS], LOOP_BUDGETED ? costliest : loop_iterations);
 }

@@ -48,6 +48,7 @@ uint permute(uint i, uint l, uint p) {
     w |= w >> 8u;
     w |= w >> 16u;
     do {
+        loop_iterations++;
         i ^= p;
         i *= 0xe170893du;
         i ^= p >> 16u;
@@ -103,6 +104,7 @@ uint sobol_dim1(uint index) {
     uint v = 1u << 31u;
     uint result = 0u;
     for (uint i = index; i != 0u; i >>= 1u) {
+        loop_iterations++;
         if ((i & 1u) != 0u) result ^= v;
         v ^= v >> 1u;
     }

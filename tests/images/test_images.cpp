@@ -1,55 +1,9 @@
 // Image tests: whole renders of small analytic scenes, in process on the Vulkan device, each
 // compared with a value derived by hand (the derivation is in the comment above it).
-#include "image_io.h"
-#include "render.h"
-#include "shaders/harness.h"
-
-#include <cmath>
-#include <glm/gtc/constants.hpp>
+#include "images/helpers.h"
 
 namespace drt::test {
 namespace {
-
-Image render(const Scene& scene, RenderSettings settings, uint32_t frames = 1) {
-    FlatScene flat = flatten(scene);
-    Renderer r(context(), flat, make_globals(scene, flat, settings), settings.sampler);
-    for (uint32_t f = 0; f < frames; ++f) r.render(settings.spp / frames);
-    EXPECT_EQ(r.samples_done(), settings.spp);
-    EXPECT_EQ(vk::Context::validation_messages(), 0);
-    return Image{settings.width, settings.height, r.image()};
-}
-
-glm::vec3 pixel(const Image& im, uint32_t x, uint32_t y) {
-    const float* p = &im.rgba[4 * (size_t(y) * im.width + x)];
-    return {p[0], p[1], p[2]};
-}
-
-void expect_finite(const Image& im) {
-    for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
-}
-
-// A camera at `eye` looking down -Z with the given vertical field of view.
-Camera camera_at(glm::vec3 eye, float yfov) {
-    Camera c;
-    c.position = eye;
-    c.yfov = yfov;
-    return c;
-}
-
-Triangle tri(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
-    Triangle t;
-    t.p[0] = a, t.p[1] = b, t.p[2] = c;
-    glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
-    t.n[0] = t.n[1] = t.n[2] = n;
-    t.material = material;
-    return t;
-}
-
-// A parallelogram corner + s a + t b, front along a x b.
-void quad(Scene& s, glm::vec3 corner, glm::vec3 a, glm::vec3 b, uint32_t material) {
-    s.triangles.push_back(tri(corner, corner + a, corner + a + b, material));
-    s.triangles.push_back(tri(corner, corner + a + b, corner + b, material));
-}
 
 TEST(Images, WhiteFurnaceDiffuseSphereShowsItsAlbedo) {
     // A convex diffuse sphere of albedo a under uniform background radiance 1: every path
@@ -178,6 +132,35 @@ TEST(Images, FrameSplitDoesNotChangeTheImage) {
         }
         EXPECT_LT(max_diff, 1e-5) << "sampler " << sampler;
         EXPECT_GT(total, 0.0);
+    }
+}
+
+} // namespace
+} // namespace drt::test
+
+namespace drt::test {
+namespace {
+
+TEST(Images, LongPassesKeepEverySample) {
+    // Regression: lavapipe ends all loops of a shader invocation after 65535 iterations in
+    // total, which once silently dropped the later samples of a pass that asked one dispatch
+    // for thousands (the image came out at half brightness). 4096 spp in one render() call must
+    // equal 64 frames of 64, to float rounding, and keep its sample count.
+    Scene s;
+    s.materials = {diffuse(glm::vec3(0.5f)), emitter(glm::vec3(5.0f))};
+    quad(s, glm::vec3(-5, 0, 5), glm::vec3(10, 0, 0), glm::vec3(0, 0, -10), 0);
+    quad(s, glm::vec3(-0.5f, 2, -0.5f), glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), 1);
+    s.camera = camera_down(glm::vec3(0, 0.5f, 0), 2.0f * std::atan(1.6f));
+    RenderSettings rs;
+    rs.width = rs.height = 8;
+    rs.spp = 4096;
+    rs.max_bounces = 1;
+    for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_SOBOL}) {
+        rs.sampler = sampler;
+        Image one = render(s, rs, 1);
+        Image many = render(s, rs, 64);
+        for (size_t i = 0; i < one.rgba.size(); ++i)
+            ASSERT_NEAR(one.rgba[i], many.rgba[i], 1e-5f * (1.0f + many.rgba[i])) << i;
     }
 }
 

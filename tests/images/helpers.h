@@ -1,0 +1,87 @@
+// helpers.h — small scenes built in C++ for the image tests, and the in-process render that
+// runs them on the test context (validation on).
+#pragma once
+
+#include "image_io.h"
+#include "render.h"
+#include "shaders/harness.h"
+
+#include <cmath>
+#include <glm/gtc/constants.hpp>
+
+namespace drt::test {
+
+inline Image render(const Scene& scene, RenderSettings settings, uint32_t frames = 1) {
+    FlatScene flat = flatten(scene);
+    Renderer r(context(), flat, make_globals(scene, flat, settings), settings.sampler,
+               settings.light_samples);
+    for (uint32_t f = 0; f < frames; ++f) r.render(settings.spp / frames);
+    EXPECT_EQ(r.samples_done(), settings.spp);
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+    return Image{settings.width, settings.height, r.image()};
+}
+
+inline glm::vec3 pixel(const Image& im, uint32_t x, uint32_t y) {
+    const float* p = &im.rgba[4 * (size_t(y) * im.width + x)];
+    return {p[0], p[1], p[2]};
+}
+
+inline void expect_finite(const Image& im) {
+    for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
+}
+
+// A camera at `eye` looking down -Z with the given vertical field of view.
+inline Camera camera_at(glm::vec3 eye, float yfov) {
+    Camera c;
+    c.position = eye;
+    c.yfov = yfov;
+    return c;
+}
+
+// A camera at `eye` looking straight down (-Y), +X to the right, -Z up in the image.
+inline Camera camera_down(glm::vec3 eye, float yfov) {
+    Camera c = camera_at(eye, yfov);
+    c.forward = glm::vec3(0, -1, 0);
+    c.up = glm::vec3(0, 0, -1);
+    c.right = glm::vec3(1, 0, 0);
+    return c;
+}
+
+inline Triangle tri(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
+    Triangle t;
+    t.p[0] = a, t.p[1] = b, t.p[2] = c;
+    glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    t.n[0] = t.n[1] = t.n[2] = n;
+    t.material = material;
+    return t;
+}
+
+// A parallelogram corner + s a + t b, front along a x b.
+inline void quad(Scene& s, glm::vec3 corner, glm::vec3 a, glm::vec3 b, uint32_t material) {
+    s.triangles.push_back(tri(corner, corner + a, corner + a + b, material));
+    s.triangles.push_back(tri(corner, corner + a + b, corner + b, material));
+}
+
+inline Material emitter(glm::vec3 radiance, bool double_sided = false) {
+    Material m;
+    m.base_color = glm::vec3(0.0f);
+    m.emission = radiance;
+    m.double_sided = double_sided;
+    return m;
+}
+
+inline Material diffuse(glm::vec3 albedo) {
+    Material m;
+    m.base_color = albedo;
+    return m;
+}
+
+// Mean of channel 0 over pixels [x0, x1) x [y0, y1).
+inline double mean_red(const Image& im, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
+    double s = 0;
+    for (uint32_t y = y0; y < y1; ++y)
+        for (uint32_t x = x0; x < x1; ++x) s += pixel(im, x, y).x;
+    return s / double((x1 - x0) * (y1 - y0));
+}
+
+} // namespace drt::test

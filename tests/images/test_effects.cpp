@@ -1,0 +1,389 @@
+// Image tests of the distribution effects, each against a value derived by hand: pixel
+// antialiasing patterns, soft shadows (Lambert's polygon irradiance), depth of field (the
+// thin-lens circle of confusion), fuzzy metal, glass, motion blur (time-averaged coverage),
+// diffuse interreflection (pbrt's furnace) and punctual lights.
+#include "images/helpers.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace drt::test {
+namespace {
+
+using glm::dvec3;
+using glm::vec3;
+
+// ---- Pixel sampling -------------------------------------------------------------------------
+
+// A black scene with an emitter filling everything left of a vertical edge that falls at
+// `edge` (in pixels, from the left) of a 32 x 8 image.
+Scene edge_scene(double edge) {
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    const float tan_half = 0.25f;
+    const float aspect = 4.0f;
+    float x = float((2.0 * edge / 32.0 - 1.0) * tan_half * aspect); // at distance 1
+    quad(s, vec3(-10, -10, -1), vec3(10 + x, 0, 0), vec3(0, 20, 0), 0);
+    s.camera = camera_at(vec3(0), 2.0f * std::atan(tan_half));
+    return s;
+}
+
+TEST(Sampling, RegularGridSeesTheCoverageItsGridPredicts) {
+    // The edge crosses pixel 16 at 0.3 of its width. A regular 4 x 4 grid samples at
+    // x = (p + 0.5)/4 = 0.125, 0.375, ...: one column of four lies left of 0.3, so the pixel is
+    // exactly 4/16 = 0.25, not the true 0.3 (the regular grid's aliasing, Shirley 10.11.1).
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 8;
+    rs.spp = 16;
+    rs.max_bounces = 0;
+    rs.sampler = gpu::SAMPLER_REGULAR;
+    Image im = render(edge_scene(16.3), rs);
+    for (uint32_t y = 0; y < 8; ++y) {
+        EXPECT_EQ(pixel(im, 16, y).x, 0.25f);
+        EXPECT_EQ(pixel(im, 15, y).x, 1.0f);
+        EXPECT_EQ(pixel(im, 17, y).x, 0.0f);
+    }
+    // Jittered is right on average: one uniform point per column stratum, so the expected
+    // coverage is the true 0.3; over 8 rows x 256 samples its standard error is ~0.004.
+    rs.sampler = gpu::SAMPLER_JITTERED;
+    rs.spp = 256;
+    Image j = render(edge_scene(16.3), rs);
+    EXPECT_NEAR(mean_red(j, 16, 0, 17, 8), 0.3, 0.015);
+}
+
+// ---- Soft shadows ---------------------------------------------------------------------------
+
+// Irradiance at p (normal n) from a Lambertian polygon of radiance L (Lambert 1760; Arvo,
+// "Analytic Methods for Simulated Light Transport", 1995, eq. 3.9):
+// E = L/2 |sum_i theta_i n . (R_i x R_i+1)/|R_i x R_i+1||, R_i unit vectors to the vertices.
+double polygon_irradiance(dvec3 p, dvec3 n, const std::vector<dvec3>& v, double L) {
+    double sum = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+        dvec3 a = glm::normalize(v[i] - p), b = glm::normalize(v[(i + 1) % v.size()] - p);
+        dvec3 c = glm::cross(a, b);
+        double len = glm::length(c);
+        if (len < 1e-15) continue;
+        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, c / len);
+    }
+    return 0.5 * L * std::abs(sum);
+}
+
+// A floor (albedo 0.5) lit by a 1 x 1 square light (radiance 5) at height 2, centred above the
+// origin, seen from a camera at height 0.5 looking down over [-0.8, 0.8]^2 (16 x 16 pixels).
+// With `occluder`, a black square at height 1 over x in [0, 1] (z in [-1, 1]) shades it.
+Scene shadow_scene(bool occluder) {
+    Scene s;
+    s.materials = {diffuse(vec3(0.5f)), emitter(vec3(5.0f)), diffuse(vec3(0.0f))};
+    quad(s, vec3(-5, 0, 5), vec3(10, 0, 0), vec3(0, 0, -10), 0);         // faces up
+    quad(s, vec3(-0.5f, 2, -0.5f), vec3(1, 0, 0), vec3(0, 0, 1), 1);     // faces down
+    if (occluder) quad(s, vec3(0, 1, -1), vec3(1, 0, 0), vec3(0, 0, 2), 2);
+    s.camera = camera_down(vec3(0, 0.5f, 0), 2.0f * std::atan(1.6f));
+    return s;
+}
+
+// The floor point at film position (u, v) (in pixels) of shadow_scene's camera.
+dvec3 shadow_point(double u, double v) {
+    double x = 0.8 * (2.0 * u / 16.0 - 1.0);
+    double z = -0.8 * (1.0 - 2.0 * v / 16.0);
+    return {x, 0, z};
+}
+
+// Expected floor radiance: a/pi * E of the part of the light the point sees. The occluder
+// projects from p onto the light's plane (twice its height) as x in [-x_p, 2 - x_p] (and all
+// of z), so the visible part is the rectangle x in [-0.5, min(0.5, -x_p)].
+double shadow_expected(dvec3 p, bool occluder) {
+    double x1 = occluder ? std::clamp(-p.x, -0.5, 0.5) : 0.5;
+    if (x1 <= -0.5) return 0.0; // umbra
+    std::vector<dvec3> rect = {{-0.5, 2, -0.5}, {x1, 2, -0.5}, {x1, 2, 0.5}, {-0.5, 2, 0.5}};
+    return 0.5 / glm::pi<double>() * polygon_irradiance(p, {0, 1, 0}, rect, 5.0);
+}
+
+// The box-filtered pixel: shadow_expected averaged over pixel (i, j)'s footprint (a 10 cm
+// square of floor, over which the penumbra changes a lot), by a 16 x 16 midpoint rule.
+double shadow_pixel(uint32_t i, uint32_t j, bool occluder) {
+    double sum = 0;
+    for (int b = 0; b < 16; ++b)
+        for (int a = 0; a < 16; ++a)
+            sum += shadow_expected(shadow_point(i + (a + 0.5) / 16, j + (b + 0.5) / 16), occluder);
+    return sum / 256;
+}
+
+TEST(SoftShadows, IrradianceMatchesLambertsPolygonFormula) {
+    // The penumbra runs along x: each column's mean over its 16 pixels is compared with the
+    // analytic mean. At 4096 spp a penumbra column's standard error is about 0.2% of the
+    // unoccluded value (from the spread of single pixels: ~0.8% at 1024 spp), so 1% is 5 sigma.
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 4096;
+    rs.max_bounces = 1;
+    for (bool occluder : {false, true}) {
+        Image im = render(shadow_scene(occluder), rs);
+        expect_finite(im);
+        int penumbra = 0, umbra = 0;
+        for (uint32_t i = 0; i < 16; ++i) {
+            double got = 0, want = 0, full = 0;
+            for (uint32_t j = 0; j < 16; ++j) {
+                double w = shadow_pixel(i, j, occluder);
+                got += pixel(im, i, j).x / 16;
+                want += w / 16;
+                full += shadow_pixel(i, j, false) / 16;
+                if (w == 0.0) {
+                    EXPECT_EQ(pixel(im, i, j).x, 0.0f) << "umbra pixel " << i << "," << j;
+                }
+            }
+            umbra += want == 0.0;
+            penumbra += want > 0.0 && want < 0.98 * full;
+            EXPECT_NEAR(got, want, 0.01 * full) << "column " << i << " occluder " << occluder;
+        }
+        if (occluder) {
+            EXPECT_GE(penumbra, 5); // x in (-0.5, 0.5): the middle columns
+            EXPECT_GE(umbra, 3);    // x > 0.5
+        }
+    }
+}
+
+// ---- Depth of field -------------------------------------------------------------------------
+
+TEST(DepthOfField, PointOffTheFocalPlaneBlursToTheCircleOfConfusion) {
+    // Thin lens of radius a = 0.1 focused at f = 4; a small emitter at depth z = 2. Lens points
+    // l through it reach the plane of focus spread over a disc of radius a (f - z) / z = 0.1
+    // (Suffern 10.2): diameter 0.2, i.e. 20 pixels of 0.01 (64 pixels over 2 f tan(fov/2) =
+    // 0.64). The disc's area is the image's total over its central level, whatever the size
+    // of the emitter (the blur convolves its image with the lens disc).
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    s.spheres.push_back({vec3(0, 0, -2), 0.03f, 0, 0});
+    s.camera = camera_at(vec3(0), 2.0f * std::atan(0.08f));
+    s.camera.aperture_radius = 0.1f;
+    s.camera.focus_distance = 4.0f;
+    RenderSettings rs;
+    rs.width = rs.height = 64;
+    rs.spp = 256;
+    rs.max_bounces = 0;
+    Image im = render(s, rs);
+    expect_finite(im);
+    double total = 0, centre = 0;
+    int n = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            double v = pixel(im, x, y).x;
+            total += v;
+            double r = std::hypot(x + 0.5 - 32.0, y + 0.5 - 32.0);
+            if (r < 3.0) centre += v, ++n;
+        }
+    double diameter = 2.0 * std::sqrt(total / (centre / n) / glm::pi<double>());
+    EXPECT_NEAR(diameter, 20.0, 1.0);
+    // Nothing beyond the disc plus the emitter's own image (radius 6 px): 10 + 6 + 1.
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x)
+            if (std::hypot(x + 0.5 - 32.0, y + 0.5 - 32.0) > 17.5) {
+                EXPECT_EQ(pixel(im, x, y).x, 0.0f);
+            }
+}
+
+TEST(DepthOfField, PlaneOfFocusStaysAsSharpAsAPinhole) {
+    // An emitter's edge lying in the plane of focus: every lens point's ray through a film
+    // point meets that plane at the same place, so the image equals the pinhole's (the same
+    // pixel samples; only rounding at the edge may differ).
+    Scene s = edge_scene(16.3);
+    for (auto& t : s.triangles)
+        for (auto& p : t.p) p.z = -4.0f, p.x *= 4.0f, p.y *= 4.0f;
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 8;
+    rs.spp = 64;
+    rs.max_bounces = 0;
+    Image pinhole = render(s, rs);
+    s.camera.aperture_radius = 0.2f;
+    s.camera.focus_distance = 4.0f;
+    Image lens = render(s, rs);
+    double diff = 0;
+    for (size_t i = 0; i < pinhole.rgba.size(); ++i) diff += std::abs(pinhole.rgba[i] - lens.rgba[i]);
+    EXPECT_LT(diff / pinhole.rgba.size(), 1e-3);
+    EXPECT_GT(mean_red(lens, 16, 0, 17, 8), 0.2); // the edge pixel is partly covered
+    EXPECT_LT(mean_red(lens, 16, 0, 17, 8), 0.4);
+}
+
+// ---- Metal and glass ------------------------------------------------------------------------
+
+Scene furnace_sphere(Material m) {
+    Scene s;
+    s.materials.push_back(m);
+    s.spheres.push_back({vec3(0, 0, -3), 1.0f, 0, 0});
+    s.background = vec3(1.0f);
+    s.camera = camera_at(vec3(0), 0.9f);
+    return s;
+}
+
+TEST(Metal, SmoothMirrorReflectsExactlyItsAlbedo) {
+    // A perfect mirror sphere under background 1: every reflected ray leaves (the sphere is
+    // convex), carrying albedo x 1, with roughness 0 exactly (no random perturbation).
+    Material m;
+    m.base_color = vec3(0.9f, 0.6f, 0.3f);
+    m.metallic = 1.0f;
+    m.roughness = 0.0f;
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 4;
+    Image im = render(furnace_sphere(m), rs);
+    EXPECT_EQ(pixel(im, 8, 8), m.base_color);
+}
+
+TEST(Metal, RoughMetalNeverReflectsMoreThanSmooth) {
+    // Fuzzing can only send directions below the surface (absorbed, DESIGN.md), never add
+    // energy: under a uniform background a rough sphere is at most the smooth one everywhere,
+    // and strictly darker on average.
+    Material m;
+    m.base_color = vec3(0.8f);
+    m.metallic = 1.0f;
+    m.roughness = 0.0f;
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 64;
+    Image smooth = render(furnace_sphere(m), rs);
+    m.roughness = 0.7f;
+    Image rough = render(furnace_sphere(m), rs);
+    expect_finite(rough);
+    for (size_t i = 0; i < smooth.rgba.size(); ++i) EXPECT_LE(rough.rgba[i], smooth.rgba[i] + 1e-6f);
+    EXPECT_LT(mean_red(rough, 0, 0, 16, 16), mean_red(smooth, 0, 0, 16, 16) - 0.01);
+}
+
+TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
+    // A clear glass sphere (albedo 1, ior 1.5) under background 1: Fresnel splits but never
+    // absorbs, and the (eta_i/eta_t)^2 radiance factors of entering and leaving cancel, so
+    // every pixel's expectation is 1 (a furnace test). Noise comes from the Fresnel choice and
+    // Russian roulette only; the mean of the centre 8 x 8 pixels at 128 spp is within 1%.
+    Material m;
+    m.base_color = vec3(1.0f);
+    m.metallic = 0.0f;
+    m.roughness = 0.0f;
+    m.transmission = 1.0f;
+    m.ior = 1.5f;
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 128;
+    rs.max_bounces = 64;
+    Image im = render(furnace_sphere(m), rs);
+    expect_finite(im);
+    EXPECT_NEAR(mean_red(im, 4, 4, 12, 12), 1.0, 0.01);
+}
+
+// ---- Motion blur ----------------------------------------------------------------------------
+
+TEST(MotionBlur, MovingSphereLeavesItsTimeAveragedCoverage) {
+    // An emitting sphere of radius 1 moves from x = -2 to x = 2 at constant speed while the
+    // shutter is open [0, 1], seen from afar (nearly orthographic: 1000 units away). A point x
+    // on its path is covered while |x - c(t)| < 1, i.e. for a time |[x-1, x+1] n [-2, 2]| / 4.
+    // A static sphere at y = 3 stays sharp: its centre is 1 and its surroundings 0.
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    s.spheres.push_back({vec3(-2, 0, 0), 1.0f, 0, 0, 0});
+    s.spheres.push_back({vec3(0, 3, 0), 1.0f, 0, 0, STATIC});
+    MotionTrack track;
+    track.times = {0.0f, 1.0f};
+    track.relative = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), vec3(4, 0, 0))};
+    s.motions.push_back(track);
+    s.camera = camera_at(vec3(0, 1.5f, 1000), 2.0f * std::atan(0.002f));
+    s.camera.shutter_open = 0.0f;
+    s.camera.shutter_close = 1.0f;
+    RenderSettings rs;
+    rs.width = 64; // x in [-4, 4]: 0.125 per pixel; y in [-0.5, 3.5]
+    rs.height = 32;
+    rs.spp = 256;
+    rs.max_bounces = 0;
+    Image im = render(s, rs);
+    expect_finite(im);
+    // Rows of 0.125 from y = 3.5 down: rows 27 and 28 meet at y = 0, the path's centre line.
+    for (uint32_t x = 0; x < 64; ++x) {
+        double cx = -4.0 + (x + 0.5) * 0.125;
+        double covered = std::max(0.0, std::min(cx + 1, 2.0) - std::max(cx - 1, -2.0)) / 4.0;
+        // Pixel rows span y in [0, 0.125): the sphere's half-width there is >= 0.992.
+        double got = 0.5 * (pixel(im, x, 27).x + pixel(im, x, 28).x);
+        EXPECT_NEAR(got, covered, 0.03) << "x = " << cx;
+    }
+    // The static sphere (centre y = 3, rows 3 and 4): sharp, 1 inside and 0 just outside.
+    EXPECT_EQ(pixel(im, 32, 4).x, 1.0f);
+    EXPECT_EQ(pixel(im, 20, 4).x, 0.0f); // x = -1.44: outside, never blurred
+    EXPECT_EQ(pixel(im, 43, 4).x, 0.0f); // x = 1.44
+}
+
+// ---- Interreflection ------------------------------------------------------------------------
+
+TEST(Interreflection, InsideAnEmittingDiffuseSphereRadianceIsLeOverOneMinusA) {
+    // pbrt's furnace: inside a closed sphere of albedo a emitting Le everywhere, L = Le + a L,
+    // so L = Le / (1 - a) = 2 for a = 0.5, Le = 1 (up to a^(B+1) for B bounces: 2^-1001).
+    // Both estimators (next-event estimation with MIS, and BSDF sampling alone) must agree.
+    Scene s;
+    Material m;
+    m.base_color = vec3(0.5f);
+    m.emission = vec3(1.0f);
+    m.double_sided = true; // the inside of the sphere is its back face
+    s.materials.push_back(m);
+    s.spheres.push_back({vec3(0), 1.0f, 0, 0});
+    s.camera = camera_at(vec3(0.1f, -0.2f, 0.3f), 1.2f);
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 64;
+    rs.max_bounces = 1000;
+    double mean[2];
+    for (uint32_t nee : {1u, 0u}) {
+        rs.light_samples = nee;
+        Image im = render(s, rs);
+        expect_finite(im);
+        mean[nee] = mean_red(im, 0, 0, 16, 16);
+        EXPECT_NEAR(mean[nee], 2.0, 0.04) << "light samples " << nee;
+    }
+    EXPECT_NEAR(mean[0], mean[1], 0.05);
+}
+
+// ---- Punctual lights ------------------------------------------------------------------------
+
+TEST(PunctualLights, SpotConeAndDirectionalFollowTheExtension) {
+    // A spot light 2 above a diffuse floor (albedo 0.6), pointing down, inner 0.2, outer 0.4:
+    // at angle theta from its axis the KHR_lights_punctual falloff is s^2 with
+    // s = clamp((cos theta - cos outer) / (cos inner - cos outer), 0, 1), and the floor's
+    // radiance is a/pi * I s^2 cos(theta) / d^2. The regular sampler at 1 spp puts the one
+    // sample at each pixel's centre, where the formula is evaluated.
+    Scene s;
+    s.materials.push_back(diffuse(vec3(0.6f)));
+    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
+    PunctualLight spot;
+    spot.kind = PunctualKind::Spot;
+    spot.position = vec3(0, 2, 0);
+    spot.direction = vec3(0, -1, 0);
+    spot.intensity = vec3(8.0f);
+    spot.inner_cone = 0.2f;
+    spot.outer_cone = 0.4f;
+    s.punctual_lights.push_back(spot);
+    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f)); // floor [-1, 1]^2
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    rs.spp = 1;
+    rs.max_bounces = 1;
+    rs.sampler = gpu::SAMPLER_REGULAR;
+    Image im = render(s, rs);
+    const double ci = std::cos(0.2), co = std::cos(0.4);
+    int lit = 0, dark = 0, falloff = 0;
+    for (uint32_t j = 0; j < 32; ++j)
+        for (uint32_t i = 0; i < 32; ++i) {
+            double x = 2.0 * (i + 0.5) / 32.0 - 1.0, z = -(1.0 - 2.0 * (j + 0.5) / 32.0);
+            double d2 = 4.0 + x * x + z * z, cos_t = 2.0 / std::sqrt(d2);
+            double sc = std::clamp((cos_t - co) / (ci - co), 0.0, 1.0);
+            double want = 0.6 / glm::pi<double>() * 8.0 * sc * sc * cos_t / d2;
+            EXPECT_NEAR(pixel(im, i, j).x, want, 1e-4 + 1e-3 * want) << i << "," << j;
+            lit += sc == 1.0, dark += sc == 0.0, falloff += sc > 0.0 && sc < 1.0;
+        }
+    EXPECT_GT(lit, 20);
+    EXPECT_GT(dark, 20);
+    EXPECT_GT(falloff, 20);
+
+    // A directional light of irradiance E = 3 at 45 degrees: the floor is a/pi E cos 45.
+    s.punctual_lights[0].kind = PunctualKind::Directional;
+    s.punctual_lights[0].direction = glm::normalize(vec3(0, -1, -1));
+    s.punctual_lights[0].intensity = vec3(3.0f);
+    Image d = render(s, rs);
+    EXPECT_NEAR(pixel(d, 16, 16).x, 0.6 / glm::pi<double>() * 3.0 * std::sqrt(0.5), 1e-5);
+}
+
+} // namespace
+} // namespace drt::test
