@@ -58,6 +58,20 @@ struct SampleResult {
     vec4 value; // xy: the sample; zw unused
 };
 
+// materials.comp: the dielectric Fresnel term.
+struct FresnelCase {
+    float cos_i;
+    float n_i;
+    float n_t;
+    float pad;
+};
+struct FresnelResult {
+    float reflectance;
+    float cos_t;
+    float pad0;
+    float pad1;
+};
+
 #ifdef __cplusplus
 static_assert(sizeof(IntersectCase) == 96);
 static_assert(sizeof(TraverseResult) == 32);
