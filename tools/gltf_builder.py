@@ -168,6 +168,13 @@ class Gltf:
                       "channels": [{"sampler": 0, "target": {"node": node,
                                                             "path": "translation"}}]})
 
+    def animate_rotation(self, node, times, quaternions, interpolation="LINEAR"):
+        anims = self.doc.setdefault("animations", [])
+        t = self._accessor(times, "SCALAR")
+        v = self._accessor(quaternions, "VEC4")
+        anims.append({"samplers": [{"input": t, "output": v, "interpolation": interpolation}],
+                      "channels": [{"sampler": 0, "target": {"node": node, "path": "rotation"}}]})
+
     def background(self, rgb):
         self.doc["scenes"][0]["extras"] = {"drt": {"background": list(rgb)}}
 

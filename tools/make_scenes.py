@@ -38,6 +38,81 @@ def default_scene(path):
     g.write(path)
 
 
+def stage(g, light_strength=5.0, light_size=1.6):
+    """Floor, back wall and a square area light: the set of the per-effect scenes."""
+    white = g.material("white", (0.75, 0.75, 0.75))
+    light = g.material("light", (0.0, 0.0, 0.0), emission=(1.0, 0.9, 0.75), strength=light_strength)
+    g.node("floor", g.quad("floor", [-4, 0, 4], [8, 0, 0], [0, 0, -8], white))
+    g.node("back", g.quad("back", [-4, 0, -2], [8, 0, 0], [0, 4, 0], white))
+    h = light_size / 2
+    g.node("light", g.quad("light", [-h, 3.0, -h], [2 * h, 0, 0], [0, 0, 2 * h], light))
+    return white
+
+
+def effect_scenes(root):
+    """One small scene per distribution effect (README figures)."""
+    # Soft shadows: a sphere and a box under a large area light; penumbrae on the floor.
+    g = Gltf()
+    stage(g, light_strength=6.0, light_size=1.5)
+    red = g.material("red", (0.7, 0.15, 0.1))
+    g.sphere("ball", [-0.7, 0.6, 0.3], 0.6, red)
+    g.node("box", g.box("box", [0.4, 0, -0.6], [1.2, 1.2, 0.2], red))
+    g.camera("camera", [0, 2.2, 5.0], [0, 0.5, 0], yfov=0.6, aspect=1.0)
+    g.write(os.path.join(root, "soft_shadows.gltf"))
+
+    # Depth of field: a row of spheres receding from the camera, focused on the middle one.
+    g = Gltf()
+    stage(g)
+    colours = [(0.8, 0.2, 0.2), (0.9, 0.6, 0.1), (0.2, 0.7, 0.3), (0.2, 0.4, 0.9), (0.6, 0.2, 0.8)]
+    for i, c in enumerate(colours):
+        m = g.material("ball %d" % i, c)
+        g.sphere("ball %d" % i, [-0.7 + 0.35 * i, 0.3, 1.6 - 0.9 * i], 0.3, m)
+    # Focused on the middle ball, 4.5 from the camera along the view axis.
+    g.camera("camera", [0, 0.9, 4.75], [0, 0.3, 0.0], yfov=0.55, aspect=1.0, aperture=0.12,
+             focus=4.5)
+    g.write(os.path.join(root, "depth_of_field.gltf"))
+
+    # Fuzzy reflection: three metal spheres of roughness 0, 0.15 and 0.4.
+    g = Gltf()
+    stage(g)
+    blue = g.material("blue", (0.2, 0.3, 0.8))
+    red = g.material("red", (0.8, 0.15, 0.1))
+    g.sphere("blue ball", [-0.65, 0.3, -0.9], 0.3, blue)
+    g.sphere("red ball", [0.65, 0.3, -0.9], 0.3, red)
+    for i, r in enumerate([0.0, 0.15, 0.4]):
+        m = g.material("metal %g" % r, (0.9, 0.9, 0.9), metallic=1.0, roughness=r)
+        g.sphere("metal %g" % r, [-1.3 + 1.3 * i, 0.55, 0], 0.55, m)
+    g.camera("camera", [0, 1.4, 4.5], [0, 0.5, 0], yfov=0.6, aspect=1.0)
+    g.write(os.path.join(root, "fuzzy_metal.gltf"))
+
+    # Glass: a smooth and a rough glass sphere in front of a coloured box.
+    g = Gltf()
+    stage(g)
+    orange = g.material("orange", (0.9, 0.45, 0.1))
+    g.node("box", g.box("box", [-0.4, 0, -1.2], [0.4, 1.6, -0.6], orange))
+    clear = g.material("glass", (1, 1, 1), roughness=0.0, transmission=1.0, ior=1.5)
+    frosted = g.material("frosted glass", (0.9, 1.0, 0.95), roughness=0.2, transmission=1.0,
+                         ior=1.5)
+    g.sphere("clear", [-0.8, 0.6, 0.4], 0.6, clear)
+    g.sphere("frosted", [0.8, 0.6, 0.4], 0.6, frosted)
+    g.camera("camera", [0, 1.2, 4.5], [0, 0.6, 0], yfov=0.6, aspect=1.0)
+    g.write(os.path.join(root, "glass.gltf"))
+
+    # Motion blur: a sphere sliding and a box turning while the shutter is open.
+    g = Gltf()
+    white = stage(g)
+    blue = g.material("blue", (0.2, 0.35, 0.85))
+    ball = g.sphere("ball", [-1.2, 0.4, 0.5], 0.4, blue)
+    g.animate_translation(ball, [0.0, 1.0], [[-1.4, 0.4, 0.5], [-0.6, 0.4, 0.5]])
+    box = g.node("box", g.box("box", [-0.35, -0.35, -0.35], [0.35, 0.35, 0.35], white),
+                 translation=[1.2, 0.35, -0.3])
+    g.animate_rotation(box, [0.0, 0.5, 1.0], [[0, 0, 0, 1], [0, 0.3826834, 0, 0.9238795],
+                                               [0, 0.7071068, 0, 0.7071068]])
+    g.node("still", g.box("still", [-0.3, 0, -1.2], [0.3, 0.6, -0.6], white))
+    g.camera("camera", [0, 1.4, 4.5], [0, 0.4, 0], yfov=0.6, aspect=1.0, shutter=(0.0, 1.0))
+    g.write(os.path.join(root, "motion_blur.gltf"))
+
+
 def icosphere(levels):
     """Unit icosphere: vertices and counter-clockwise outward triangles, 20 * 4^levels."""
     t = (1.0 + 5 ** 0.5) / 2
@@ -99,3 +174,4 @@ if __name__ == "__main__":
         bench_scene(os.path.join(sys.argv[2], "bench_1m.gltf"), 7, 5)    # 49 x 20480 = 1.0M
     else:
         default_scene(os.path.join(root, "scenes", "default.gltf"))
+        effect_scenes(os.path.join(root, "scenes"))
