@@ -47,6 +47,7 @@ endfunction()
 set(DRT_SPIRV)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/render.comp)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/display.comp)
+drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/adaptive.comp)
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
 
 add_library(drt_core STATIC
@@ -58,6 +59,7 @@ add_library(drt_core STATIC
   host/scene/gltf.cpp
   host/bvh.cpp
   host/render.cpp
+  host/adaptive.cpp
   host/image_io.cpp
   host/stats.cpp
   host/cli.cpp

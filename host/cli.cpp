@@ -52,7 +52,7 @@ int run_render(const Options& o) {
     if (flat.bvh.depth > gpu::BVH_STACK_SIZE)
         throw Error("BVH too deep for the traversal stack");
     Renderer renderer(ctx, flat, make_globals(scene, flat, settings), o.sampler,
-                      o.light_samples);
+                      o.light_samples, AdaptiveSettings{o.adaptive_threshold, o.adaptive_depth});
 
     // Progress on stderr, once the render has run a second.
     bool shown = false;

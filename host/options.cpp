@@ -16,7 +16,7 @@ std::string usage() {
            "  drt render SCENE.gltf --out IMAGE.exr [--spp N] [--width W] [--height H]\n"
            "             [--sampler random|regular|jittered|adaptive|sobol] [--max-bounces B]\n"
            "             [--seed S] [--camera NAME] [--stats STATS.json] [--png PREVIEW.png]\n"
-           "             [--light-samples N]\n"
+           "             [--light-samples N] [--adaptive-threshold T] [--adaptive-depth D]\n"
            "             [--exposure EV] [--device SUBSTRING] [--validate]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n";
@@ -84,6 +84,10 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--max-bounces") o.max_bounces = parse_uint(a, value(), 0, MAX_BOUNCES);
         else if (a == "--seed") o.seed = parse_uint(a, value(), 0, UINT32_MAX);
         else if (a == "--light-samples") o.light_samples = parse_uint(a, value(), 0, 64);
+        else if (a == "--adaptive-threshold")
+            o.adaptive_threshold = parse_float(a, value(), 0.0f, 3.0f);
+        else if (a == "--adaptive-depth")
+            o.adaptive_depth = parse_uint(a, value(), 0, gpu::ADAPTIVE_MAX_DEPTH);
         else if (a == "--frames") o.frames = parse_uint(a, value(), 1, 1u << 20);
         else if (a == "--exposure") o.exposure = parse_float(a, value(), -32.0f, 32.0f);
         else if (a == "--validate") o.validate = true;
@@ -93,9 +97,7 @@ Options parse_options(int argc, char** argv) {
             else if (s == "regular") o.sampler = gpu::SAMPLER_REGULAR;
             else if (s == "jittered") o.sampler = gpu::SAMPLER_JITTERED;
             else if (s == "sobol") o.sampler = gpu::SAMPLER_SOBOL;
-            else if (s == "adaptive")
-                throw Error("--sampler adaptive is not implemented yet (random, regular, "
-                            "jittered or sobol)");
+            else if (s == "adaptive") o.sampler = gpu::SAMPLER_ADAPTIVE;
             else
                 throw Error("--sampler wants random, regular, jittered, adaptive or sobol, got '" +
                             s + "'");

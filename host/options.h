@@ -25,6 +25,8 @@ struct Options {
     uint32_t max_bounces = 8;
     uint32_t seed = 0;
     uint32_t light_samples = 1; // --light-samples N: area-light samples per hit, 0 = BSDF only
+    float adaptive_threshold = 0.3f; // --adaptive-threshold T: subdivide where corners differ
+    uint32_t adaptive_depth = 3;     // --adaptive-depth D: down to 2^-D of a pixel
     uint32_t frames = 0; // --frames N (view, scripted)
     float exposure = 0.0f; // --exposure EV for PNG previews and the viewer
     bool validate = false; // --validate: Vulkan validation layers on

@@ -256,14 +256,20 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
 }
 
 Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
-                   uint32_t sampler, uint32_t light_samples)
+                   uint32_t sampler, uint32_t light_samples, const AdaptiveSettings& adaptive)
     : ctx_(ctx), globals_(globals), buffers_(upload_scene(ctx, flat, globals)) {
-    pipeline_ = std::make_unique<vk::ComputePipeline>(
-        ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
-        render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
-        std::vector<uint32_t>{flat.features, sampler, light_samples,
-                              ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
-    for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
+    if (sampler == gpu::SAMPLER_ADAPTIVE)
+        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, flat.features, light_samples,
+                                                      globals.width, globals.height, adaptive);
+    else
+        pipeline_ = std::make_unique<vk::ComputePipeline>(
+            ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
+            render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
+            std::vector<uint32_t>{
+                flat.features, sampler, light_samples,
+                ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
+    for (uint32_t i = 0; pipeline_ && i < gpu::BINDING_COUNT; ++i)
+        pipeline_->bind_buffer(i, buffers_[i]);
     if (ctx.timestamp_period_ns() > 0.0) {
         VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
         qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -297,7 +303,23 @@ void Renderer::render_bands(uint32_t first_sample, uint32_t samples,
                             std::span<const uint32_t> band_starts, uint32_t band_rows) {
     if (band_rows == 0 || band_rows > TILE || band_rows % gpu::WORKGROUP_SIZE_Y != 0)
         throw Error("Renderer::render_bands: band_rows must be a multiple of 8 up to 256");
+    if (adaptive_) {
+        // Adaptive passes are whole-image (docs/adaptive.md): the call with row 0 adds them.
+        if (std::find(band_starts.begin(), band_starts.end(), 0u) != band_starts.end())
+            adaptive_passes(first_sample, samples);
+        return;
+    }
     if (!band_starts.empty()) pass(first_sample, samples, band_starts, band_rows);
+}
+
+void Renderer::adaptive_passes(uint32_t first_pass, uint32_t passes) {
+    for (uint32_t i = 0; i < passes; ++i) {
+        AdaptiveStats st = adaptive_->pass(first_pass + i, globals_.seed);
+        primary_rays_ += st.primary_rays;
+        total_rays_ += st.total_rays;
+        max_loop_iterations_ = std::max(max_loop_iterations_, st.max_loop_iterations);
+        device_seconds_ += st.seconds;
+    }
 }
 
 void Renderer::pass(uint32_t first_sample, uint32_t samples,
@@ -376,7 +398,12 @@ void Renderer::render(uint32_t samples, const std::function<void(const Progress&
     while (done < samples) {
         uint32_t k = std::min(batch, samples - done);
         auto t0 = std::chrono::steady_clock::now();
-        pass(samples_done_, k);
+        if (adaptive_) {
+            k = 1; // one adaptive pass at a time: each is many submits already
+            adaptive_passes(samples_done_, 1);
+        } else {
+            pass(samples_done_, k);
+        }
         double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         samples_done_ += k;
         done += k;

@@ -4,6 +4,7 @@
 // samples per pixel in bounded dispatches, and reads back sum / count.
 #pragma once
 
+#include "adaptive.h"
 #include "bvh.h"
 #include "layout.h"
 #include "scene/scene.h"
@@ -59,8 +60,10 @@ struct Progress {
 
 class Renderer {
 public:
+    // With sampler SAMPLER_ADAPTIVE every pass runs the AdaptiveSampler (`adaptive`) instead
+    // of the render kernel, whose pipeline is then not made.
     Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
-             uint32_t sampler, uint32_t light_samples = 1);
+             uint32_t sampler, uint32_t light_samples = 1, const AdaptiveSettings& adaptive = {});
 
     void reset(); // zero the accumulation and the ray counters
     // New camera, bounces, ... for the same scene and image size (the viewer); resets.
@@ -70,7 +73,8 @@ public:
     void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {});
     // The viewer's partial pass, for when one sample of the whole image takes longer than a
     // frame: adds `samples` (indices from first_sample) to the rows [y, y + band_rows) for each
-    // y in band_starts, in one submit. band_rows and each y are multiples of
+    // y in band_starts, in one submit (adaptive: whole passes, added by the call whose bands
+    // include row 0; the other calls add nothing). band_rows and each y are multiples of
     // gpu::WORKGROUP_SIZE_Y, band_rows <= 256. samples_done() is left alone: pixels then differ
     // in count and the caller knows which have what (the image, sum / count per pixel, stays
     // exact).
@@ -97,6 +101,8 @@ private:
     gpu::SceneGlobals globals_;
     std::vector<vk::Buffer> buffers_; // indexed by BINDING_*
     std::unique_ptr<vk::ComputePipeline> pipeline_;
+    std::unique_ptr<AdaptiveSampler> adaptive_; // only for SAMPLER_ADAPTIVE
+    void adaptive_passes(uint32_t first_pass, uint32_t passes);
     VkQueryPool queries_ = VK_NULL_HANDLE;
     uint32_t samples_done_ = 0;
     uint64_t primary_rays_ = 0;

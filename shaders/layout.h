@@ -232,6 +232,52 @@ struct DispatchParams {
     uint sample_count;
 };
 
+// ---- The adaptive sampler (shaders/adaptive.comp, host/adaptive.cpp) ----------------------------
+// Its kernel binds the render set plus these: the lattice of one band of rows (rgb as 3 floats
+// per point, and a state per point), the list of points to trace next (element 0 counts them)
+// and one vec4 per pixel that collects a pass's estimate across bands.
+DRT_CONST uint ADAPTIVE_BINDING_COLOR = BINDING_COUNT + 0u;   // float[3 * points]
+DRT_CONST uint ADAPTIVE_BINDING_STATE = BINDING_COUNT + 1u;   // uint[points]: ADAPTIVE_POINT_*
+DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[1 + points]
+DRT_CONST uint ADAPTIVE_BINDING_SCRATCH = BINDING_COUNT + 3u; // vec4[pixels]
+DRT_CONST uint ADAPTIVE_BINDING_COUNT = BINDING_COUNT + 4u;
+
+DRT_CONST uint ADAPTIVE_POINT_NONE = 0;    // not needed (yet)
+DRT_CONST uint ADAPTIVE_POINT_CLAIMED = 1; // needed, on the list, not traced yet
+DRT_CONST uint ADAPTIVE_POINT_DONE = 2;    // traced: its colour is valid
+
+// What one dispatch of the adaptive kernel does (AdaptiveParams.mode).
+DRT_CONST uint ADAPTIVE_TRACE_COARSE = 0; // trace the band's pixel-corner points not yet traced
+DRT_CONST uint ADAPTIVE_DECIDE = 1;       // cells of one level: subdivide? claim the new points
+DRT_CONST uint ADAPTIVE_TRACE_LIST = 2;   // trace the claimed points
+DRT_CONST uint ADAPTIVE_RESOLVE = 3;      // add the band's area-weighted cells to the pixels
+DRT_CONST uint ADAPTIVE_COMMIT = 4;       // add each pixel's pass estimate (count 1) to accum
+DRT_CONST uint ADAPTIVE_WORKGROUP_SIZE = 64; // 1D dispatches: invocation = first + global id
+DRT_CONST uint ADAPTIVE_MAX_DEPTH = 6;
+
+// Push constants of the adaptive kernel. Lattice point (i, j) of a pass, 0 <= i <= S cells_x,
+// 0 <= j <= S cells_y with S = 2^depth, lies at film position origin + (i, j) / S; a band holds
+// the points of cell rows [band_row0, band_row0 + band_rows] (its last row is the next band's
+// first).
+struct AdaptiveParams {
+    uint mode;
+    uint first;     // the dispatch's invocations are first + gl_GlobalInvocationID.x
+    uint count;     // ... up to count
+    uint level;     // ADAPTIVE_DECIDE: the level of the cells (0: pixel-sized)
+    uint pass;      // the sample index: keys the lattice shift and every point's Sampler
+    uint depth;
+    uint cells_x;   // lattice cells (pixel-sized) of the pass, per row and column
+    uint cells_y;
+    uint band_row0; // the band's first cell row
+    uint band_rows;
+    float origin_x; // film position of lattice point (0, 0), in pixels
+    float origin_y;
+    float threshold;
+    uint pixel_row0; // ADAPTIVE_RESOLVE: the pixel rows [pixel_row0, pixel_row0 + rows) it adds to
+    uint pad0;
+    uint pad1;
+};
+
 // ---- The viewer's display kernel (shaders/display.comp) ----------------------------------------
 // It reads the render kernels' accumulation buffer (BINDING_ACCUM's vec4[2 * pixels]) at its own
 // binding DISPLAY_BINDING_ACCUM and writes one 8-bit RGBA pixel per uint, in the swapchain's
@@ -266,6 +312,7 @@ static_assert(sizeof(MotionKey) == 64);
 static_assert(sizeof(MotionTrack) == 16);
 static_assert(sizeof(SceneGlobals) % 16 == 0);
 static_assert(sizeof(DispatchParams) == 16);
+static_assert(sizeof(AdaptiveParams) == 64);
 } // namespace drt::gpu
 #endif
 
