@@ -21,10 +21,10 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
     : ctx_(&ctx), size_(size < 16 ? 16 : (size + 15) / 16 * 16) {
     bool storage = usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (storage && size_ > ctx.properties.limits.maxStorageBufferRange)
-        throw Error("scene too large for the device: " + what + " needs " +
+        throw Error("too large for the device: the " + what + " buffer needs " +
                     std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
                     std::to_string(ctx.properties.limits.maxStorageBufferRange >> 20) +
-                    " MiB per storage buffer");
+                    " MiB per storage buffer (a smaller scene or image fits)");
     VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bci.size = size_;
     bci.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -49,8 +49,8 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
     VkResult r = vkAllocateMemory(ctx.device, &mai, nullptr, &memory_);
     if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
         release();
-        throw Error("scene too large for the device: cannot allocate " +
-                    std::to_string(req.size >> 20) + " MiB for " + what);
+        throw Error("too large for the device: cannot allocate " +
+                    std::to_string(req.size >> 20) + " MiB for the " + what + " buffer");
     }
     check(r, "vkAllocateMemory");
     check(vkBindBufferMemory(ctx.device, buffer_, memory_, 0), "vkBindBufferMemory");

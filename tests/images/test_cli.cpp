@@ -144,6 +144,8 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refused("render " + ok + " --width 0" + tail, out);
     expect_refused("render " + ok + " --height 99999" + tail, out);
     expect_refused("render " + ok + " --sampler fancy" + tail, out);
+    // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold.
+    expect_refused("render " + ok + " --width 16384 --height 16384" + tail, out);
     expect_refused("render " + ok + " --sampler regular --spp 8" + tail, out);
     expect_refused("render " + ok + " --max-bounces 100000" + tail, out);
     expect_refused("render " + ok + " --camera nosuchcamera" + tail, out);
