@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 namespace drt {
@@ -258,15 +259,19 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
 Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
                    uint32_t sampler, uint32_t light_samples, const AdaptiveSettings& adaptive)
     : ctx_(ctx), globals_(globals), buffers_(upload_scene(ctx, flat, globals)) {
+    // DRT_ALL_FEATURES=1 compiles every feature in whatever the scene uses: tools/bench measures
+    // what specialising the kernel saves (the code paths stay correct, only slower).
+    const char* all = std::getenv("DRT_ALL_FEATURES");
+    const uint32_t features = all && *all == '1' ? 0xffu : flat.features;
     if (sampler == gpu::SAMPLER_ADAPTIVE)
-        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, flat.features, light_samples,
+        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, features, light_samples,
                                                       globals.width, globals.height, adaptive);
     else
         pipeline_ = std::make_unique<vk::ComputePipeline>(
             ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
             render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
             std::vector<uint32_t>{
-                flat.features, sampler, light_samples,
+                features, sampler, light_samples,
                 ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
     for (uint32_t i = 0; pipeline_ && i < gpu::BINDING_COUNT; ++i)
         pipeline_->bind_buffer(i, buffers_[i]);
