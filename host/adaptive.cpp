@@ -18,22 +18,24 @@
 namespace drt {
 
 // Lattice points of one band at most: 16 bytes each (colour, state) plus 4 on the list, so a
-// band stays under 80 MiB even where the device would allow more.
-constexpr uint64_t MAX_BAND_POINTS = 1u << 22;
+// band stays under 80 MiB even where the device would allow more, and a level's claims fit
+// one indirect dispatch of at most 65535 workgroups.
+constexpr uint64_t MAX_BAND_POINTS = 65535ull * gpu::ADAPTIVE_WORKGROUP_SIZE;
 // Workgroups of one dispatch along x (Vulkan guarantees 65535).
 constexpr uint32_t MAX_GROUPS = 65535;
 
-// Every transfer and shader write before it visible to every transfer, shader and host access
-// after it (the kernel's modes alternate with fills and copies of the same buffers).
+// Every transfer and shader write before it visible to every transfer, shader, host and
+// indirect-argument read after it (the modes alternate with fills and copies of the same
+// buffers).
 static void barrier(VkCommandBuffer cmd) {
     VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     b.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
                       VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
-                      VK_ACCESS_HOST_READ_BIT;
+                      VK_ACCESS_HOST_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                             VK_PIPELINE_STAGE_HOST_BIT,
+                             VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
                          0, 1, &b, 0, nullptr, 0, nullptr);
 }
 
@@ -73,7 +75,8 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     color_ = vk::Buffer(ctx, band_points_ * 12, usage, "adaptive lattice colours");
     state_ = vk::Buffer(ctx, band_points_ * 4, usage, "adaptive lattice states");
-    list_ = vk::Buffer(ctx, (band_points_ + 1) * 4, usage, "adaptive trace list");
+    list_ = vk::Buffer(ctx, (band_points_ + gpu::ADAPTIVE_LIST_ITEMS) * 4,
+                       usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, "adaptive trace list");
     scratch_ = vk::Buffer(ctx, pixels * 16, usage, "adaptive pixel estimates");
     scratch_.fill_zero();
 
@@ -146,20 +149,15 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
     p.origin_y = pass == 0 ? 0.0f : o.y - 1.0f;
     const VkDeviceSize row = VkDeviceSize(S) * p.cells_x + 1;
     vk::Buffer& stats = render_[gpu::BINDING_STATS];
-    auto read_stats = [&] {
-        uint32_t c[gpu::STAT_COUNT];
-        stats.download(c, sizeof(c));
-        st.primary_rays += c[gpu::STAT_PRIMARY_RAYS];
-        st.total_rays += c[gpu::STAT_TOTAL_RAYS];
-        st.max_loop_iterations = std::max(st.max_loop_iterations, c[gpu::STAT_LOOP_ITERATIONS]);
-    };
+    // One submit a band, no round trip inside it: each level's trace is an indirect dispatch
+    // sized by the level's decide. Bounded work per submit; counters restart every band (32
+    // bits on the device) and the host keeps 64-bit totals.
     uint32_t previous_rows = 0;
     for (uint32_t r0 = 0; r0 < p.cells_y; r0 += band_rows_) {
         p.band_row0 = r0;
         p.band_rows = std::min(band_rows_, p.cells_y - r0);
         const VkDeviceSize lattice_rows = VkDeviceSize(S) * p.band_rows + 1;
         VkCommandBuffer cmd = ctx_.begin_commands();
-        // Counters restart every band (32 bits on the device), the host keeps 64-bit totals.
         vkCmdFillBuffer(cmd, stats.handle(), 0, VK_WHOLE_SIZE, 0);
         if (r0 == 0) {
             vkCmdFillBuffer(cmd, state_.handle(), 0, 4 * row * lattice_rows, 0);
@@ -175,8 +173,8 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         barrier(cmd);
         p.mode = gpu::ADAPTIVE_TRACE_COARSE;
         dispatch(cmd, p, (p.cells_x + 1) * (p.band_rows + 1));
-        // Level by level: decide (claims the next level's points onto the list), read how many,
-        // trace them. A level that claims nothing ends the band early.
+        // Level by level: decide (claims the next level's points onto the list), size the
+        // trace from the list's count, trace.
         for (uint32_t level = 0; level < settings_.depth; ++level) {
             barrier(cmd);
             vkCmdFillBuffer(cmd, list_.handle(), 0, 4, 0);
@@ -185,13 +183,13 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
             p.level = level;
             dispatch(cmd, p, (p.cells_x << level) * (p.band_rows << level));
             barrier(cmd);
-            st.seconds += submit(cmd);
-            uint32_t claimed = 0;
-            list_.download(&claimed, sizeof(claimed));
-            cmd = ctx_.begin_commands();
-            if (claimed == 0) break;
+            p.mode = gpu::ADAPTIVE_ARGS;
+            dispatch(cmd, p, 1);
+            barrier(cmd);
             p.mode = gpu::ADAPTIVE_TRACE_LIST;
-            dispatch(cmd, p, claimed);
+            p.first = 0;
+            p.count = UINT32_MAX; // the kernel reads the count from the list
+            pipeline_->dispatch_indirect(cmd, &p, list_, 4);
         }
         // The pixel rows this band's cells reach: a shifted cell row r covers parts of pixel
         // rows r - 1 and r.
@@ -201,16 +199,20 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         uint32_t y1 = std::min(height_, r0 + p.band_rows);
         p.pixel_row0 = y0;
         if (y1 > y0) dispatch(cmd, p, width_ * (y1 - y0));
+        if (r0 + p.band_rows >= p.cells_y) { // the last band: the pass is complete
+            barrier(cmd);
+            p.mode = gpu::ADAPTIVE_COMMIT;
+            dispatch(cmd, p, width_ * height_);
+        }
         barrier(cmd);
         st.seconds += submit(cmd);
-        read_stats();
+        uint32_t c[gpu::STAT_COUNT];
+        stats.download(c, sizeof(c));
+        st.primary_rays += c[gpu::STAT_PRIMARY_RAYS];
+        st.total_rays += c[gpu::STAT_TOTAL_RAYS];
+        st.max_loop_iterations = std::max(st.max_loop_iterations, c[gpu::STAT_LOOP_ITERATIONS]);
         previous_rows = p.band_rows;
     }
-    VkCommandBuffer cmd = ctx_.begin_commands();
-    p.mode = gpu::ADAPTIVE_COMMIT;
-    dispatch(cmd, p, width_ * height_);
-    barrier(cmd);
-    st.seconds += submit(cmd);
     return st;
 }
 

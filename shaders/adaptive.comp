@@ -70,7 +70,7 @@ void claim(uvec2 p) {
     uint i = point_index(p);
     if (atomicCompSwap(state[i], ADAPTIVE_POINT_NONE, ADAPTIVE_POINT_CLAIMED) ==
         ADAPTIVE_POINT_NONE)
-        list[1u + atomicAdd(list[0], 1u)] = i;
+        list[ADAPTIVE_LIST_ITEMS + atomicAdd(list[0], 1u)] = i;
 }
 
 // Cell `id` of level l (size S / 2^l): when its parent was subdivided (the parent's centre,
@@ -181,8 +181,13 @@ void main() {
     } else if (params.mode == ADAPTIVE_DECIDE) {
         decide(id);
     } else if (params.mode == ADAPTIVE_TRACE_LIST) {
-        uint i = list[1u + id];
+        if (id >= list[0]) return; // the last workgroup's spare invocations
+        uint i = list[ADAPTIVE_LIST_ITEMS + id];
         trace(uvec2(i % row_length(), i / row_length()));
+    } else if (params.mode == ADAPTIVE_ARGS) {
+        list[1] = (list[0] + ADAPTIVE_WORKGROUP_SIZE - 1u) / ADAPTIVE_WORKGROUP_SIZE;
+        list[2] = 1u;
+        list[3] = 1u;
     } else if (params.mode == ADAPTIVE_RESOLVE) {
         uint x = id % globals.width, y = params.pixel_row0 + id / globals.width;
         scratch[y * globals.width + x] += vec4(resolve(x, y), 0.0);

@@ -234,13 +234,15 @@ struct DispatchParams {
 
 // ---- The adaptive sampler (shaders/adaptive.comp, host/adaptive.cpp) ----------------------------
 // Its kernel binds the render set plus these: the lattice of one band of rows (rgb as 3 floats
-// per point, and a state per point), the list of points to trace next (element 0 counts them)
+// per point, and a state per point), the list of points to trace next (element 0 counts them,
+// 1-3 are the indirect dispatch that traces them, the points follow from ADAPTIVE_LIST_ITEMS)
 // and one vec4 per pixel that collects a pass's estimate across bands.
 DRT_CONST uint ADAPTIVE_BINDING_COLOR = BINDING_COUNT + 0u;   // float[3 * points]
 DRT_CONST uint ADAPTIVE_BINDING_STATE = BINDING_COUNT + 1u;   // uint[points]: ADAPTIVE_POINT_*
-DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[1 + points]
+DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[4 + points]
 DRT_CONST uint ADAPTIVE_BINDING_SCRATCH = BINDING_COUNT + 3u; // vec4[pixels]
 DRT_CONST uint ADAPTIVE_BINDING_COUNT = BINDING_COUNT + 4u;
+DRT_CONST uint ADAPTIVE_LIST_ITEMS = 4;
 
 DRT_CONST uint ADAPTIVE_POINT_NONE = 0;    // not needed (yet)
 DRT_CONST uint ADAPTIVE_POINT_CLAIMED = 1; // needed, on the list, not traced yet
@@ -252,6 +254,7 @@ DRT_CONST uint ADAPTIVE_DECIDE = 1;       // cells of one level: subdivide? clai
 DRT_CONST uint ADAPTIVE_TRACE_LIST = 2;   // trace the claimed points
 DRT_CONST uint ADAPTIVE_RESOLVE = 3;      // add the band's area-weighted cells to the pixels
 DRT_CONST uint ADAPTIVE_COMMIT = 4;       // add each pixel's pass estimate (count 1) to accum
+DRT_CONST uint ADAPTIVE_ARGS = 5;         // the indirect dispatch of ADAPTIVE_TRACE_LIST
 DRT_CONST uint ADAPTIVE_WORKGROUP_SIZE = 64; // 1D dispatches: invocation = first + global id
 DRT_CONST uint ADAPTIVE_MAX_DEPTH = 6;
 

@@ -87,6 +87,15 @@ void ComputePipeline::dispatch(VkCommandBuffer cmd, const void* push, uint32_t g
     vkCmdDispatch(cmd, gx, gy, gz);
 }
 
+void ComputePipeline::dispatch_indirect(VkCommandBuffer cmd, const void* push, const Buffer& args,
+                                        VkDeviceSize offset) const {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
+    if (push_size_)
+        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size_, push);
+    vkCmdDispatchIndirect(cmd, args.handle(), offset);
+}
+
 void compute_barrier(VkCommandBuffer cmd) {
     VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     b.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;

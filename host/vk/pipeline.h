@@ -25,6 +25,10 @@ public:
     // Binds pipeline and set, pushes constants and dispatches groups.
     void dispatch(VkCommandBuffer cmd, const void* push, uint32_t groups_x, uint32_t groups_y,
                   uint32_t groups_z = 1) const;
+    // The same with the group counts read from `args` at `offset` (VkDispatchIndirectCommand),
+    // written by an earlier dispatch: no round trip to the host.
+    void dispatch_indirect(VkCommandBuffer cmd, const void* push, const Buffer& args,
+                           VkDeviceSize offset) const;
 
 private:
     Context& ctx_;
