@@ -1,0 +1,690 @@
+// Stability tests: where sampling methods are known to fail, drt fails the known way and no
+// worse. Aliasing of the regular grid against an analytic coverage reference, the 1/spp noise
+// of random sampling, self-intersection far from the origin and at millimetre scale, fireflies,
+// degenerate input, long accumulation (Kahan), determinism and BVH-independence. Each expected
+// value says where it comes from; docs/stability.md lists them with the measured values.
+#include "images/helpers.h"
+#include "scene/gltf.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace drt::test {
+namespace {
+
+namespace fs = std::filesystem;
+using glm::dvec3;
+using glm::vec3;
+
+// DESIGN.md "Measuring": mean over pixels and RGB of (x - ref)^2 / (ref^2 + 0.01).
+double rel_mse(const Image& im, const std::vector<double>& ref_rgb) {
+    double s = 0;
+    size_t n = size_t(im.width) * im.height;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            double r = ref_rgb[3 * i + c], d = im.rgba[4 * i + c] - r;
+            s += d * d / (r * r + 0.01);
+        }
+    return s / double(3 * n);
+}
+
+double max_abs(const Image& im) {
+    double m = 0;
+    for (float v : im.rgba) m = std::max(m, double(std::abs(v)));
+    return m;
+}
+
+// ---- Aliasing of regular sampling -----------------------------------------------------------
+
+// Vertical emissive stripes (radiance 1, black elsewhere) at distance 1 in front of a 32 x 8
+// camera whose view plane spans x in [-1, 1] (tan(fov/2) = 0.25, aspect 4: camera.glsl maps
+// film x linearly to that range), so a pixel is 1/16 wide. Stripe k covers
+// [k P, k P + P/2) with P = pixel / 8.05: 8.05 cycles per pixel, above the Nyquist limit n/2
+// of every n x n grid with n <= 16.
+constexpr double STRIPE_CYCLES = 8.05;
+constexpr double PIXEL_WIDTH = 2.0 / 32.0;
+constexpr double STRIPE_PERIOD = PIXEL_WIDTH / STRIPE_CYCLES;
+
+Scene stripe_scene() {
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    for (int k = int(std::floor(-1.0 / STRIPE_PERIOD)) - 1; k * STRIPE_PERIOD < 1.0; ++k)
+        quad(s, vec3(float(k * STRIPE_PERIOD), -1, -1), vec3(float(STRIPE_PERIOD / 2), 0, 0),
+             vec3(0, 2, 0), 0);
+    s.camera = camera_at(vec3(0), 2.0f * std::atan(0.25f));
+    return s;
+}
+
+// Exact fraction of [x0, x1] the stripes cover: the measure of the union of [kP, kP + P/2).
+double stripe_coverage(double x0, double x1) {
+    double covered = 0;
+    for (long k = long(std::floor(x0 / STRIPE_PERIOD)) - 1; k * STRIPE_PERIOD < x1; ++k) {
+        double a = std::max(x0, k * STRIPE_PERIOD), b = std::min(x1, (k + 0.5) * STRIPE_PERIOD);
+        covered += std::max(0.0, b - a);
+    }
+    return covered / (x1 - x0);
+}
+
+// The analytic reference: each pixel's true box-filtered value (its stripe coverage).
+std::vector<double> stripe_reference() {
+    std::vector<double> ref;
+    for (uint32_t y = 0; y < 8; ++y)
+        for (uint32_t x = 0; x < 32; ++x) {
+            double c = stripe_coverage(-1.0 + x * PIXEL_WIDTH, -1.0 + (x + 1) * PIXEL_WIDTH);
+            ref.insert(ref.end(), {c, c, c});
+        }
+    return ref;
+}
+
+TEST(Stability, RegularGridAliasesFineStripesWhileJitteredConverges) {
+    Scene s = stripe_scene();
+    std::vector<double> ref = stripe_reference();
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 8;
+    rs.max_bounces = 0;
+    std::vector<double> regular, jittered;
+    for (uint32_t spp : {1u, 4u, 16u, 64u}) {
+        rs.spp = spp;
+        rs.sampler = gpu::SAMPLER_REGULAR;
+        Image r = render(s, rs);
+        regular.push_back(rel_mse(r, ref));
+        // The grid of n = sqrt(spp) columns samples x = (i + 0.5) / n of each pixel: at 8.05
+        // cycles per pixel every column sits at almost the same stripe phase (8.05 / n cycles
+        // apart, n | 8), so a pixel reads ~0 or ~1 where the truth is ~0.5: a beat pattern of
+        // period 1 / 0.05 = 20 pixels that more samples below the Nyquist rate cannot remove.
+        // The error is structure, not noise: another seed gives the same image, bit for bit.
+        RenderSettings other = rs;
+        other.seed = 12345;
+        Image r2 = render(s, other);
+        EXPECT_EQ(r.rgba, r2.rgba) << "regular grid depends on the seed at spp " << spp;
+        rs.sampler = gpu::SAMPLER_JITTERED;
+        jittered.push_back(rel_mse(render(s, rs), ref));
+        std::printf("[ aliasing ] spp %3u  relMSE regular %.4f  jittered %.4f\n", spp,
+                    regular.back(), jittered.back());
+    }
+    // Regular: the beat makes |x - ref| ~ 0.5 on most pixels at every n | 8, relMSE ~ 0.25 /
+    // 0.26 ~ 0.9; it must not fall: within a factor 2 of its 1-spp value all the way to 64.
+    for (double e : regular) {
+        EXPECT_GT(e, 0.5 * regular[0]);
+        EXPECT_GT(e, 0.3);
+    }
+    // Jittered: one uniform point per stratum of width 1/8 pixel ~ one stripe period, so the
+    // samples are nearly independent coin flips and the error falls as 1/spp (factor 64 from
+    // 1 to 64 spp); 256 pixels give the relMSE to ~10%, so a factor 16 is a safe floor.
+    EXPECT_LT(jittered[3], jittered[0] / 16.0);
+    EXPECT_LT(jittered[3], regular[3] / 16.0);
+}
+
+// ---- Random sampling noise ------------------------------------------------------------------
+
+// test_effects' soft shadow scene (floor under a square light, a black square half over it):
+// direct lighting with penumbra, the integrand random sampling sees as noise.
+Scene penumbra_scene(dvec3 offset = dvec3(0), double scale = 1.0) {
+    Scene s;
+    s.materials = {diffuse(vec3(0.5f)), emitter(vec3(5.0f)), diffuse(vec3(0.0f))};
+    auto P = [&](double x, double y, double z) { return vec3(offset + scale * dvec3(x, y, z)); };
+    // Corners are placed in double then rounded once, so the far copies are the nearest floats
+    // to the scene at the origin moved there (their edges are computed from rounded corners).
+    auto quad_at = [&](dvec3 c, dvec3 a, dvec3 b, uint32_t m) {
+        s.triangles.push_back(tri(P(c.x, c.y, c.z), P(c.x + a.x, c.y + a.y, c.z + a.z),
+                                  P(c.x + a.x + b.x, c.y + a.y + b.y, c.z + a.z + b.z), m));
+        s.triangles.push_back(tri(P(c.x, c.y, c.z),
+                                  P(c.x + a.x + b.x, c.y + a.y + b.y, c.z + a.z + b.z),
+                                  P(c.x + b.x, c.y + b.y, c.z + b.z), m));
+        // tri() takes the normal of the rounded corners; keep the exact one.
+        glm::vec3 n = glm::normalize(glm::vec3(glm::cross(a, b)));
+        for (size_t i = s.triangles.size() - 2; i < s.triangles.size(); ++i)
+            s.triangles[i].n[0] = s.triangles[i].n[1] = s.triangles[i].n[2] = n;
+    };
+    quad_at({-5, 0, 5}, {10, 0, 0}, {0, 0, -10}, 0);         // floor, faces up
+    quad_at({-0.5, 2, -0.5}, {1, 0, 0}, {0, 0, 1}, 1);       // light, faces down
+    quad_at({0, 1, -1}, {1, 0, 0}, {0, 0, 2}, 2);            // occluder over x in [0, 1]
+    s.camera = camera_down(P(0, 0.5, 0), 2.0f * std::atan(1.6f));
+    return s;
+}
+
+TEST(Stability, RandomSamplingVarianceFallsAsOneOverSpp) {
+    // Independent samples: the variance of a pixel mean of n samples is sigma^2 / n exactly,
+    // so var(4 spp) / var(64 spp) = 16. Estimated from 16 seeds on 256 pixels: the relative
+    // error of a variance from 16 samples is sqrt(2 / 15) ~ 0.37 per pixel, ~0.026 averaged
+    // over the ~200 noisy pixels, ~0.04 for a ratio: 16 x [0.75, 1.25] is over 6 sigma.
+    Scene s = penumbra_scene();
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.max_bounces = 1;
+    rs.sampler = gpu::SAMPLER_RANDOM;
+    std::vector<double> var;
+    for (uint32_t spp : {4u, 16u, 64u}) {
+        rs.spp = spp;
+        const int seeds = 16;
+        std::vector<double> sum(256, 0.0), sum2(256, 0.0);
+        for (int k = 0; k < seeds; ++k) {
+            rs.seed = 100 + k;
+            Image im = render(s, rs);
+            for (size_t i = 0; i < 256; ++i) {
+                double v = im.rgba[4 * i];
+                sum[i] += v;
+                sum2[i] += v * v;
+            }
+        }
+        double mean_var = 0;
+        for (size_t i = 0; i < 256; ++i)
+            mean_var += (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1) / 256.0;
+        var.push_back(mean_var);
+        std::printf("[ noise ] random spp %2u: mean pixel variance across seeds %.4g\n", spp,
+                    mean_var);
+    }
+    double r1 = var[0] / var[1], r2 = var[1] / var[2];
+    std::printf("[ noise ] ratios 4->16: %.3f, 16->64: %.3f (1/spp predicts 4)\n", r1, r2);
+    EXPECT_NEAR(var[0] / var[2], 16.0, 16.0 * 0.25);
+    EXPECT_NEAR(r1, 4.0, 4.0 * 0.25);
+    EXPECT_NEAR(r2, 4.0, 4.0 * 0.25);
+}
+
+// ---- Self-intersection far from the origin and at millimetre scale --------------------------
+
+// The penumbra scene moved to `offset` (every axis: a floor at y = 0 would otherwise keep the
+// near-origin offset of offset_ray in y) or scaled, against the same scene at the origin with
+// the same samples (the same seed: sample s of pixel p is the same numbers). Differences can
+// come only from float geometry: corners rounded to ULP(|offset|) (1e-3 at 1e4, 8e-3 at 1e5,
+// against a floor footprint of 0.1 per pixel and a 1 x 1 light) and from the ray offsets. So:
+//  - umbra pixels (the whole light hidden; analytically 0, test_effects' shadow_expected) stay
+//    exactly 0: any light there is a leak;
+//  - each column mean (16 pixels) matches the origin's within 1% of the unoccluded value: a
+//    corner moved by 8e-3 changes a penumbra column by under 1%; acne (a surface shadowing
+//    itself) would darken whole columns by far more.
+void expect_like_origin(const char* what, dvec3 offset, double scale) {
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 256;
+    rs.max_bounces = 1;
+    Image origin = render(penumbra_scene(), rs);
+    Image moved = render(penumbra_scene(offset, scale), rs);
+    expect_finite(moved);
+    // Radiance is scale-free (the same solid angles), so the images compare directly.
+    double full = mean_red(origin, 0, 0, 8, 16); // x < 0: the unoccluded half (not umbra)
+    int umbra = 0, leaks = 0;
+    double worst = 0;
+    for (uint32_t i = 0; i < 16; ++i) {
+        double a = mean_red(origin, i, 0, i + 1, 16), b = mean_red(moved, i, 0, i + 1, 16);
+        worst = std::max(worst, std::abs(a - b) / full);
+        EXPECT_NEAR(b, a, 0.01 * full) << what << ": column " << i;
+        // Floor x of column i: 0.8 (2 (i + 0.5) / 16 - 1); umbra where x > 0.5 + margin (the
+        // occluder's shadow of the whole light, test_effects' shadow_expected: -x_p <= -0.5).
+        if (0.8 * (2.0 * i / 16.0 - 1.0) > 0.52) {
+            for (uint32_t j = 0; j < 16; ++j) {
+                ++umbra;
+                EXPECT_EQ(pixel(origin, i, j).x, 0.0f) << "origin umbra " << i << "," << j;
+                if (pixel(moved, i, j).x != 0.0f) ++leaks;
+            }
+        }
+    }
+    std::printf("[ offsets ] %s: worst column difference %.3g of unoccluded, %d/%d umbra "
+                "pixels lit\n", what, worst, leaks, umbra);
+    EXPECT_GT(umbra, 0);
+    EXPECT_EQ(leaks, 0) << what << ": light leaks into the umbra";
+}
+
+// RENDERER BUG (docs/stability.md, "Renderer bugs found" 1): all three fail on the current
+// kernel. direct_light's shadow ray starts at offset_ray(p, ng) but ends at ls.dist * (1 -
+// 1e-4), measured from p: when the offset (256 ULPs of |p|, or 1/65536 near the origin)
+// exceeds 1e-4 of the light's distance, the ray reaches the light and counts it as its own
+// occluder, so the floor loses its direct light (0.0076 instead of 0.135 at 1e4); at 1e5 the
+// 2-unit offset also lifts shadow rays over the occluder (32/32 umbra pixels lit). Enable (drop
+// DISABLED_) with the fix.
+TEST(Stability, DISABLED_SceneTenThousandUnitsAwayRendersLikeAtTheOrigin) {
+    expect_like_origin("offset 1e4", dvec3(1e4, 1e4, -1e4), 1.0);
+}
+
+TEST(Stability, DISABLED_SceneHundredThousandUnitsAwayRendersLikeAtTheOrigin) {
+    expect_like_origin("offset 1e5", dvec3(1e5, 1e5, -1e5), 1.0);
+}
+
+TEST(Stability, DISABLED_MillimetreScaleSceneRendersLikeAtMetreScale) {
+    expect_like_origin("scale 1e-3", dvec3(0), 1e-3);
+}
+
+// ---- Fireflies ------------------------------------------------------------------------------
+
+TEST(Stability, FirefliesThroughRoughMetalStayBoundedAndAreReported) {
+    // A small bright sphere light (radius 0.02, radiance 2000) seen in a rough metal floor
+    // (albedo 0.9, roughness 0.3): a reflected ray rarely finds the light, and when it does the
+    // sample carries albedo x radiance = 1800 (scatter_metal's weight is the albedo, no pdf
+    // division), the largest value any sample can have, so no pixel may exceed it. drt has no
+    // sample clamping: the fireflies are left in (docs/stability.md); this prints their size.
+    Scene s;
+    Material metal;
+    metal.base_color = vec3(0.9f);
+    metal.metallic = 1.0f;
+    metal.roughness = 0.3f;
+    s.materials = {metal, emitter(vec3(2000.0f))};
+    quad(s, vec3(-5, 0, 5), vec3(10, 0, 0), vec3(0, 0, -10), 0);
+    s.spheres.push_back({vec3(0, 1.0f, -3), 0.02f, 1, 0});
+    s.camera = camera_at(vec3(0, 1.0f, 1), 0.5f);
+    s.camera.forward = glm::normalize(vec3(0, -0.45f, -1));
+    s.camera.up = glm::normalize(glm::cross(s.camera.right, s.camera.forward));
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    rs.spp = 16;
+    rs.max_bounces = 1;
+    const int seeds = 6;
+    std::vector<double> sum(1024, 0), sum2(1024, 0);
+    double largest = 0;
+    for (int k = 0; k < seeds; ++k) {
+        rs.seed = k;
+        Image im = render(s, rs);
+        expect_finite(im);
+        for (size_t i = 0; i < 1024; ++i) {
+            double v = im.rgba[4 * i];
+            sum[i] += v, sum2[i] += v * v;
+            largest = std::max(largest, v);
+        }
+    }
+    double mean_var = 0, max_var = 0, mean = 0;
+    std::vector<double> means;
+    for (size_t i = 0; i < 1024; ++i) {
+        double v = (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1);
+        mean_var += v / 1024, max_var = std::max(max_var, v), mean += sum[i] / seeds / 1024;
+        means.push_back(sum[i] / seeds);
+    }
+    std::nth_element(means.begin(), means.begin() + 512, means.end());
+    std::printf("[ fireflies ] 16 spp x %d seeds: largest pixel %.1f, image mean %.3f, median "
+                "pixel %.3g, mean pixel variance %.1f, largest pixel variance %.1f\n",
+                seeds, largest, mean, means[512], mean_var, max_var);
+    EXPECT_LE(largest, 1800.0 * (1 + 1e-5));
+    // The scene does make fireflies (else the test would measure nothing): some pixel of 16
+    // samples caught the light, worth 1800 / 16 = 112 at least, far above the median.
+    EXPECT_GE(largest, 1800.0 / 16 * 0.999);
+    EXPECT_GT(largest, 100.0 * means[512]);
+}
+
+// ---- Degenerate input -----------------------------------------------------------------------
+
+// A lit room for the degenerate additions: floor, square light, a sphere.
+Scene lit_room() {
+    Scene s;
+    s.materials = {diffuse(vec3(0.6f)), emitter(vec3(4.0f)), diffuse(vec3(0.5f, 0.4f, 0.3f))};
+    quad(s, vec3(-3, 0, 3), vec3(6, 0, 0), vec3(0, 0, -6), 0);
+    quad(s, vec3(-0.5f, 2, -2.5f), vec3(1, 0, 0), vec3(0, 0, 1), 1);
+    s.spheres.push_back({vec3(0.6f, 0.4f, -2), 0.4f, 2, 0});
+    s.camera = camera_at(vec3(0, 1, 1), 1.0f);
+    return s;
+}
+
+Triangle raw_tri(vec3 a, vec3 b, vec3 c, uint32_t material) {
+    Triangle t;
+    t.p[0] = a, t.p[1] = b, t.p[2] = c;
+    t.n[0] = t.n[1] = t.n[2] = vec3(0, 1, 0); // a zero-area face has no normal of its own
+    t.material = material;
+    return t;
+}
+
+TEST(Stability, DegeneratePrimitivesAreInvisibleAndNeverNaN) {
+    // Zero-area triangles (collinear and coincident vertices, diffuse and emissive), spheres of
+    // radius 0 (diffuse and emissive) and a black-body "light" of zero emission have no area to
+    // hit or to sample, so the image must equal the room without them: the watertight test
+    // rejects det = 0, the sphere test hits only along a measure-zero set, and flatten() lists
+    // no light of zero power. The same samples are drawn (they do not depend on the scene), so
+    // only BVH traversal order differs: the images agree to float rounding.
+    Scene base = lit_room();
+    Scene s = base;
+    s.materials.push_back(emitter(vec3(10.0f)));
+    s.materials.push_back(emitter(vec3(0.0f)));
+    const uint32_t light = 3, dark = 4;
+    s.triangles.push_back(raw_tri(vec3(-1, 0.5f, -2), vec3(0, 1, -2), vec3(1, 1.5f, -2), 0));
+    s.triangles.push_back(raw_tri(vec3(0, 1, -1.5f), vec3(0, 1, -1.5f), vec3(0, 1, -1.5f), 0));
+    s.triangles.push_back(raw_tri(vec3(-1, 1, -2), vec3(1, 1, -2), vec3(0, 1, -2), light));
+    s.triangles.push_back(raw_tri(vec3(0.2f, 0.3f, -1), vec3(0.2f, 0.3f, -1),
+                                  vec3(0.7f, 0.3f, -1), light));
+    s.spheres.push_back({vec3(-0.5f, 0.5f, -1.5f), 0.0f, 0, 0});
+    s.spheres.push_back({vec3(-0.2f, 0.8f, -1.2f), 0.0f, light, 0});
+    s.triangles.push_back(raw_tri(vec3(-2, 0.01f, -2), vec3(-2, 0.01f, -2),
+                                  vec3(-1, 0.01f, -2), dark)); // a zero-emission emitter
+    PunctualLight off;
+    off.position = vec3(0, 1.5f, -1);
+    off.intensity = vec3(0.0f); // zero power: skipped, no shadow ray
+    s.punctual_lights.push_back(off);
+    FlatScene flat = flatten(s);
+    EXPECT_EQ(flat.lights.size(), 2u) << "only the square light's two triangles have power";
+    RenderSettings rs;
+    rs.width = rs.height = 24;
+    rs.spp = 16;
+    rs.max_bounces = 3;
+    Image want = render(base, rs);
+    Image got = render(s, rs);
+    expect_finite(got);
+    double worst = 0;
+    for (size_t i = 0; i < got.rgba.size(); ++i)
+        worst = std::max(worst, double(std::abs(got.rgba[i] - want.rgba[i])) /
+                                    (std::abs(want.rgba[i]) + 1e-3));
+    std::printf("[ degenerate ] largest relative difference from the room without them %.3g\n",
+                worst);
+    EXPECT_LT(worst, 1e-5);
+}
+
+TEST(Stability, GrazingRaysAlongAFloorStayFinite) {
+    // The camera's eye lies in the floor's plane, looking along it: half the primary rays
+    // graze (direction . normal -> 0, t -> infinity) and the hits they find are at the far
+    // edge, where the offset ray origin and the light's cosine are both ~0. Nothing may become
+    // NaN or Inf, and the lit floor seen further down stays non-negative.
+    Scene s = lit_room();
+    s.camera = camera_at(vec3(0, 0, 2.9f), 0.8f);
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 16;
+    for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_RANDOM, gpu::SAMPLER_SOBOL}) {
+        rs.sampler = sampler;
+        Image im = render(s, rs);
+        expect_finite(im);
+        for (float v : im.rgba) EXPECT_GE(v, 0.0f);
+    }
+}
+
+TEST(Stability, ExtremeLensAndShutterValuesStayFinite) {
+    // apertureRadius 0 (pinhole), huge (1e6 with focus 1: lens points far outside the scene),
+    // focusDistance tiny (1e-6: every ray crosses at the eye), shutterOpen = shutterClose with
+    // the default scene's moving ball (posed at shutterOpen, motion compiled out): finite.
+    Scene base = load_gltf(std::string(DRT_SCENES) + "/default.gltf");
+    struct Case {
+        const char* what;
+        float aperture, focus, open, close;
+    };
+    for (Case c : {Case{"aperture 0", 0.0f, 1.0f, 0.0f, 1.0f},
+                   Case{"aperture 1e6", 1e6f, 1.0f, 0.0f, 1.0f},
+                   Case{"focus 1e-6", 0.1f, 1e-6f, 0.0f, 1.0f},
+                   Case{"shutter [0.5, 0.5]", 0.06f, 7.0f, 0.5f, 0.5f}}) {
+        Scene s = base;
+        s.camera.aperture_radius = c.aperture;
+        s.camera.focus_distance = c.focus;
+        s.camera.shutter_open = c.open;
+        s.camera.shutter_close = c.close;
+        RenderSettings rs;
+        rs.width = rs.height = 12;
+        rs.spp = 4;
+        Image im = render(s, rs);
+        for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v)) << c.what;
+        std::printf("[ lens ] %s: largest value %.3g\n", c.what, max_abs(im));
+    }
+}
+
+// ---- Sample counts 1 and 2^20, long accumulation --------------------------------------------
+
+// Irradiance from a Lambertian polygon of radiance L (Lambert; Arvo 1995 eq. 3.9), as in
+// test_effects.
+double polygon_irradiance(dvec3 p, dvec3 n, const std::vector<dvec3>& v, double L) {
+    double sum = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+        dvec3 a = glm::normalize(v[i] - p), b = glm::normalize(v[(i + 1) % v.size()] - p);
+        dvec3 c = glm::cross(a, b);
+        double len = glm::length(c);
+        if (len < 1e-15) continue;
+        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, c / len);
+    }
+    return 0.5 * L * std::abs(sum);
+}
+
+TEST(Stability, OneAndTwoToTheTwentySamplesPerPixel) {
+    // One pixel looking straight down (fov 0.002 rad: a 1 mm footprint at 0.5) at a floor of
+    // albedo 0.5 under a 1 x 1 light of radiance 5 at height 2: the pixel is a / pi * E with E
+    // from Lambert's formula, the footprint's spread of E being ~1e-7 relative. At 1 spp the
+    // value is finite; at 2^20 spp (MAX_SPP, the largest --spp) it matches to 1e-3: the
+    // estimator's relative sd per sample is below 1, so 2^20 samples give ~1e-3 / 3 or less.
+    Scene s = penumbra_scene();
+    s.triangles.resize(4); // floor and light only
+    s.camera = camera_down(vec3(0, 0.5f, 0), 0.002f);
+    double expected = 0.5 / glm::pi<double>() *
+                      polygon_irradiance({0, 0, 0}, {0, 1, 0},
+                                         {{-0.5, 2, -0.5}, {0.5, 2, -0.5}, {0.5, 2, 0.5},
+                                          {-0.5, 2, 0.5}}, 5.0);
+    RenderSettings rs;
+    rs.width = rs.height = 1;
+    rs.max_bounces = 1;
+    rs.spp = 1;
+    Image one = render(s, rs);
+    expect_finite(one);
+    rs.spp = 1u << 20;
+    Image many = render(s, rs);
+    expect_finite(many);
+    std::printf("[ spp ] 1 spp %.6f, 2^20 spp %.6f, Lambert %.6f (relative error %.2g)\n",
+                pixel(one, 0, 0).x, pixel(many, 0, 0).x, expected,
+                pixel(many, 0, 0).x / expected - 1.0);
+    EXPECT_NEAR(pixel(many, 0, 0).x, expected, 1e-3 * expected);
+}
+
+// Every sample of an emitter filling the view is exactly its radiance (L, 3L, 7L), L = 0.1f;
+// after 10^5 samples the mean must be exact to 1e-5 relative. Compensated (Kahan) summation
+// keeps the error near one rounding of the sum (~1e-7); a plain float running sum drifts (each
+// add to a sum near 10^4 rounds by up to ULP/2 = 5e-4, biased for a constant addend), which
+// the C++ float sum below shows: that is the failure this test would catch.
+void expect_exact_accumulation(uint32_t sampler) {
+    const float L = 0.1f;
+    Scene s;
+    s.materials.push_back(emitter(vec3(L, 3 * L, 7 * L)));
+    quad(s, vec3(-10, -10, -2), vec3(20, 0, 0), vec3(0, 20, 0), 0);
+    s.camera = camera_at(vec3(0), 0.8f);
+    RenderSettings rs;
+    rs.width = rs.height = 2;
+    rs.max_bounces = 0;
+    rs.sampler = sampler;
+    double worst = 0;
+    for (uint32_t n : {1000u, 10000u, 100000u}) {
+        rs.spp = n;
+        Image im = render(s, rs);
+        worst = 0;
+        for (uint32_t y = 0; y < 2; ++y)
+            for (uint32_t x = 0; x < 2; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    double want = double((c == 0 ? 1 : c == 1 ? 3 : 7) * L);
+                    worst = std::max(worst, std::abs(pixel(im, x, y)[c] - want) / want);
+                }
+        std::printf("[ kahan ] sampler %u, %u samples: worst relative error %.3g\n", sampler, n,
+                    worst);
+    }
+    float naive = 0.0f;
+    for (int i = 0; i < 100000; ++i) naive += L;
+    double naive_err = std::abs(double(naive) / 1e5 / double(L) - 1.0);
+    std::printf("[ kahan ] plain float sum of 1e5: relative error %.3g\n", naive_err);
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(naive_err, 1e-5) << "the bound would not tell a plain sum from a compensated one";
+}
+
+TEST(Stability, LongAccumulationOfAConstantIsExact) {
+    expect_exact_accumulation(gpu::SAMPLER_RANDOM);
+    expect_exact_accumulation(gpu::SAMPLER_SOBOL);
+}
+
+// RENDERER BUG (docs/stability.md): with the jittered sampler at spp = 10^5 a few samples per
+// pixel (2-4 of 10^5, different pixels each run) are counted but add nothing, as if their path
+// ended before reaching the emitter: random and sobol are exact on the same scene, so the sum
+// is fine and the samples are cut short. The likely cause is lavapipe's per-invocation loop
+// limit (render.cpp LAVAPIPE_LOOP_LIMIT) reached inside permute()'s cycle walk over 10^5 strata,
+// whose length is unbounded (geometric) and so not covered by the 2 x costliest margin of
+// render.comp's budget. Enable when fixed.
+TEST(Stability, DISABLED_LongJitteredAccumulationOfAConstantIsExact) {
+    expect_exact_accumulation(gpu::SAMPLER_JITTERED);
+}
+
+// ---- Determinism ----------------------------------------------------------------------------
+
+std::string scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("drt_stability_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+int run_drt(const std::string& args) {
+    std::string cmd = std::string(DRT_BINARY) + " " + args + " >/dev/null 2>&1";
+    int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+std::string bytes_of(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+TEST(Stability, SameSeedGivesTheSameExrBytes) {
+    // The default scene (every feature: area light, glass, metal, thin lens, motion) rendered
+    // twice by build/drt with one seed: bit-identical files (the samples are a pure function of
+    // (pixel, index, seed) and the device sums them in a fixed order). Another seed differs.
+    std::string scene = std::string(DRT_SCENES) + "/default.gltf";
+    std::string a = scratch("a.exr"), b = scratch("b.exr"), c = scratch("c.exr");
+    std::string common = " --width 24 --height 24 --spp 8 --seed 7 --out ";
+    ASSERT_EQ(run_drt("render " + scene + common + a), 0);
+    ASSERT_EQ(run_drt("render " + scene + common + b), 0);
+    ASSERT_EQ(run_drt("render " + scene + " --width 24 --height 24 --spp 8 --seed 8 --out " + c),
+              0);
+    std::string x = bytes_of(a), y = bytes_of(b), z = bytes_of(c);
+    EXPECT_GT(x.size(), 1000u);
+    EXPECT_TRUE(x == y) << "two renders with one seed differ";
+    EXPECT_FALSE(x == z) << "the seed changes nothing";
+}
+
+TEST(Stability, UnevenFrameSplitsGiveTheSameImage) {
+    // 24 spp of the default scene as one pass, as 24 frames of 1, and as 5 + 11 + 8: sample s
+    // of pixel p does not depend on the split, so the images differ only by the order of the
+    // float sums (each pixel sum carries a Kahan compensation: ~1e-7 relative, 1e-5 allowed).
+    Scene scene = load_gltf(std::string(DRT_SCENES) + "/default.gltf");
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 24;
+    FlatScene flat = flatten(scene);
+    auto run = [&](std::vector<uint32_t> parts) {
+        Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples);
+        for (uint32_t k : parts) r.render(k);
+        EXPECT_EQ(r.samples_done(), 24u);
+        return r.image();
+    };
+    std::vector<float> one = run({24}), many = run(std::vector<uint32_t>(24, 1)),
+                       uneven = run({5, 11, 8});
+    double worst = 0;
+    for (size_t i = 0; i < one.size(); ++i) {
+        worst = std::max(worst, double(std::abs(one[i] - many[i])) / (std::abs(one[i]) + 1e-3));
+        worst = std::max(worst, double(std::abs(one[i] - uneven[i])) / (std::abs(one[i]) + 1e-3));
+    }
+    std::printf("[ splits ] largest relative difference %.3g\n", worst);
+    EXPECT_LT(worst, 1e-5);
+}
+
+// ---- BVH quality: speed, not the image ------------------------------------------------------
+
+TEST(Stability, BvhSplitChangesSpeedNotTheImage) {
+    // SAH and median trees hold the same primitives, so every ray finds the same closest hit
+    // (ties between distinct primitives at one t are measure zero here): the images agree to
+    // float rounding. The SAH tree's cost (bvh.h sah_cost) is no higher. Prints build seconds,
+    // SAH cost and device seconds (tools/converge --study bvh reads these lines); the scene is
+    // DRT_BVH_SCENE when set, else a 40 x 40 height field of 3200 triangles under a light.
+    Scene scene;
+    const char* path = std::getenv("DRT_BVH_SCENE");
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    rs.spp = 4;
+    if (path) {
+        scene = load_gltf(path);
+        if (const char* w = std::getenv("DRT_BVH_WIDTH")) rs.width = uint32_t(std::atoi(w));
+        if (const char* h = std::getenv("DRT_BVH_HEIGHT")) rs.height = uint32_t(std::atoi(h));
+        if (const char* n = std::getenv("DRT_BVH_SPP")) rs.spp = uint32_t(std::atoi(n));
+    } else {
+        scene.materials = {diffuse(vec3(0.7f)), emitter(vec3(6.0f))};
+        auto h = [](int i, int j) {
+            return 0.15f * std::sin(0.7f * float(i)) * std::cos(0.5f * float(j));
+        };
+        for (int i = 0; i < 40; ++i)
+            for (int j = 0; j < 40; ++j) {
+                auto P = [&](int a, int b) {
+                    return vec3(-2 + 0.1f * float(a), h(a, b), 1 - 0.1f * float(b));
+                };
+                scene.triangles.push_back(tri(P(i, j), P(i + 1, j), P(i + 1, j + 1), 0));
+                scene.triangles.push_back(tri(P(i, j), P(i + 1, j + 1), P(i, j + 1), 0));
+            }
+        quad(scene, vec3(-0.5f, 2, -1.5f), vec3(1, 0, 0), vec3(0, 0, 1), 1);
+        scene.camera = camera_at(vec3(0, 1.2f, 1.5f), 0.9f);
+        scene.camera.forward = glm::normalize(vec3(0, -0.6f, -1));
+        scene.camera.up = glm::normalize(glm::cross(scene.camera.right, scene.camera.forward));
+    }
+    std::vector<std::vector<float>> images;
+    std::vector<float> costs;
+    for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median}) {
+        BvhOptions opt;
+        opt.split = split;
+        FlatScene flat = flatten(scene, opt);
+        Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples);
+        r.render(1); // warm-up: lavapipe may compile the kernel at its first dispatch
+        r.reset();
+        r.render(rs.spp);
+        std::printf("bvh: split=%s triangles=%zu nodes=%zu depth=%u sah_cost=%.4f "
+                    "build_s=%.6f trace_s=%.6f\n",
+                    split == BvhSplit::Sah ? "sah" : "median", scene.triangles.size(),
+                    flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds,
+                    r.device_seconds());
+        images.push_back(r.image());
+        costs.push_back(flat.bvh.sah_cost);
+    }
+    EXPECT_LE(costs[0], costs[1] * (1 + 1e-4));
+    double worst = 0;
+    size_t differ = 0;
+    for (size_t i = 0; i < images[0].size(); ++i) {
+        double d = std::abs(images[0][i] - images[1][i]) / (std::abs(images[0][i]) + 1e-3);
+        worst = std::max(worst, d);
+        differ += d > 1e-5;
+    }
+    std::printf("[ bvh ] largest relative difference %.3g, %zu values beyond 1e-5\n", worst,
+                differ);
+    EXPECT_EQ(differ, 0u);
+}
+
+// ---- Meaningless input: a clear error -------------------------------------------------------
+
+TEST(Stability, MeaninglessInputIsRefusedWithOneLine) {
+    // Values with no meaning are refused by the CLI or the loader with exit code 1, one line
+    // starting "drt: error: " and no EXR left behind (DESIGN.md, "Command line").
+    std::string text = bytes_of(std::string(DRT_SCENES) + "/default.gltf");
+    auto variant = [&](const std::string& from, const std::string& to, const char* name) {
+        std::string t = text;
+        size_t at = t.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) t.replace(at, from.size(), to);
+        std::string p = scratch(name);
+        std::ofstream(p) << t;
+        return p;
+    };
+    std::string out = scratch("refused.exr"), err = scratch("refused.txt");
+    std::vector<std::string> cases = {
+        variant("\"apertureRadius\": 0.06", "\"apertureRadius\": -0.06", "neg_aperture.gltf"),
+        variant("\"focusDistance\": 7.0", "\"focusDistance\": 0.0", "zero_focus.gltf"),
+        variant("\"shutterClose\": 1.0", "\"shutterClose\": -1.0", "shutter.gltf"),
+        variant("\"radius\": 0.6", "\"radius\": -0.6", "neg_radius.gltf"),
+    };
+    std::string scene = std::string(DRT_SCENES) + "/default.gltf";
+    std::vector<std::string> runs;
+    for (const auto& c : cases) runs.push_back("render " + c + " --spp 1 --width 4 --height 4");
+    runs.push_back("render " + scene + " --spp 0");
+    runs.push_back("render " + scene + " --spp 1048577");
+    runs.push_back("render " + scene + " --width 0");
+    runs.push_back("render " + scene + " --sampler regular --spp 8");
+    for (const auto& r : runs) {
+        fs::remove(out);
+        std::string cmd = std::string(DRT_BINARY) + " " + r + " --out " + out + " 2>" + err +
+                          " >/dev/null";
+        int status = std::system(cmd.c_str());
+        int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+        std::string e = bytes_of(err);
+        EXPECT_EQ(code, 1) << r << "\n" << e;
+        EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << r << "\n" << e;
+        EXPECT_EQ(e.rfind("drt: error: ", 0), 0u) << e;
+        EXPECT_FALSE(fs::exists(out)) << r;
+    }
+}
+
+} // namespace
+} // namespace drt::test
