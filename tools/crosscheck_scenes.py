@@ -1,0 +1,457 @@
+"""crosscheck_scenes.py — the small scenes tools/crosscheck renders with drt and with Mitsuba 3.
+
+Each scene is written ONCE as a neutral description (class Scene below: materials, quads, boxes,
+spheres, punctual lights, a camera, a background) and converted twice: to glTF with
+gltf_builder.py (what drt reads) and to a Mitsuba 3 scene dict (to_mitsuba). Nothing here parses
+arbitrary glTF; the two renderers see the same numbers.
+
+Conventions of the conversion (DESIGN.md on drt's side, Mitsuba 3's plugin docs on the other):
+- diffuse (metallic 0) -> `twosided` `diffuse` (drt surfaces scatter on both sides);
+- perfect mirror (metallic 1, roughness 0) -> `twosided` `conductor` material "none",
+  specular_reflectance = albedo; metallic m in (0,1) -> `twosided` `blendbsdf` weight m;
+- glass (transmission 1, roughness 0) -> `dielectric` int_ior = ior, ext_ior 1, transmittance =
+  albedo (one-sided: the front / outward normal is outside);
+- emission x strength -> an `area` emitter on the shape (radiance); triangle meshes are written
+  as OBJ files without normals and loaded with face_normals, so Mitsuba's face normal is
+  cross(p1 - p0, p2 - p0), the counter-clockwise front drt emits from;
+- point light intensity (W/sr) -> `point` intensity; directional irradiance -> `directional`
+  irradiance; spot -> `spot` intensity, cutoff_angle = outer, beam_width = inner (Mitsuba's
+  falloff between them is linear in angle, KHR_lights_punctual's is a squared linear ramp in
+  cos; they agree inside the inner cone only);
+- camera: yfov -> `perspective` / `thinlens` fov (degrees) with fov_axis "y", to_world =
+  look_at(eye, target, +Y); apertureRadius/focusDistance -> aperture_radius/focus_distance;
+- background rgb -> `constant` emitter;
+- film `hdrfilm` rgb, `box` reconstruction filter; integrator `path`, max_depth = B + 1,
+  hide_emitters false.
+"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gltf_builder import Gltf, look_at  # noqa: E402
+
+
+class Scene:
+    def __init__(self, name, what, width=64, height=64, bounces=(8,)):
+        self.name = name
+        self.what = what
+        self.width = width
+        self.height = height
+        self.bounces = list(bounces)
+        self.materials = []   # dicts
+        self.shapes = []      # ("quad", corner, a, b, mat) | ("box", lo, hi, mat) | ("sphere", c, r, mat)
+        self.lights = []      # dicts
+        self.camera = None
+        self.background = None
+        self.expect_mismatch = None  # a reason: the scene is informational (a known difference)
+
+    # ---- description -------------------------------------------------------------------
+    def material(self, name, base=(0.8, 0.8, 0.8), metallic=0.0, roughness=1.0, emission=None,
+                 strength=1.0, transmission=0.0, ior=None):
+        self.materials.append(dict(name=name, base=tuple(base), metallic=metallic,
+                                   roughness=roughness, emission=emission, strength=strength,
+                                   transmission=transmission, ior=ior))
+        return len(self.materials) - 1
+
+    def quad(self, corner, a, b, mat):
+        self.shapes.append(("quad", corner, a, b, mat))
+
+    def box(self, lo, hi, mat):
+        self.shapes.append(("box", lo, hi, mat))
+
+    def sphere(self, centre, radius, mat):
+        self.shapes.append(("sphere", centre, radius, mat))
+
+    def point(self, position, intensity, color=(1, 1, 1)):
+        self.lights.append(dict(kind="point", position=position, intensity=intensity,
+                                color=color))
+
+    def directional(self, position, target, intensity, color=(1, 1, 1)):
+        self.lights.append(dict(kind="directional", position=position, target=target,
+                                intensity=intensity, color=color))
+
+    def spot(self, position, target, intensity, inner, outer, color=(1, 1, 1)):
+        self.lights.append(dict(kind="spot", position=position, target=target,
+                                intensity=intensity, inner=inner, outer=outer, color=color))
+
+    def set_camera(self, eye, target, yfov=0.7, aperture=0.0, focus=None):
+        self.camera = dict(eye=eye, target=target, yfov=yfov, aperture=aperture, focus=focus)
+
+    # ---- glTF (drt) ----------------------------------------------------------------------
+    def write_gltf(self, path):
+        g = Gltf()
+        mats = []
+        for m in self.materials:
+            mats.append(g.material(m["name"], m["base"], metallic=m["metallic"],
+                                   roughness=m["roughness"], emission=m["emission"],
+                                   strength=m["strength"], transmission=m["transmission"],
+                                   ior=m["ior"]))
+        for i, s in enumerate(self.shapes):
+            nm = "%s%d" % (s[0], i)
+            if s[0] == "quad":
+                g.node(nm, g.quad(nm, list(s[1]), list(s[2]), list(s[3]), mats[s[4]]))
+            elif s[0] == "box":
+                g.node(nm, g.box(nm, list(s[1]), list(s[2]), mats[s[3]]))
+            else:
+                g.sphere(nm, list(s[1]), s[2], mats[s[3]])
+        for i, l in enumerate(self.lights):
+            nm = "%s%d" % (l["kind"], i)
+            rot = None
+            if "target" in l:
+                rot = look_at(l["position"], l["target"], _up_for(l["position"], l["target"]))
+            g.punctual(nm, l["kind"], position=l["position"], rotation=rot, color=l["color"],
+                       intensity=l["intensity"], inner=l.get("inner"), outer=l.get("outer"))
+        c = self.camera
+        g.camera("camera", list(c["eye"]), list(c["target"]), yfov=c["yfov"],
+                 aspect=self.width / self.height, aperture=c["aperture"], focus=c["focus"])
+        if self.background is not None:
+            g.background(self.background)
+        g.write(path)
+
+    # ---- Mitsuba 3 -----------------------------------------------------------------------
+    def to_mitsuba(self, mi, spp, max_bounces, mesh_dir, seed=0):
+        T = mi.ScalarTransform4f
+        os.makedirs(mesh_dir, exist_ok=True)
+
+        def rgb(v):
+            return {"type": "rgb", "value": [float(x) for x in v]}
+
+        def bsdf(m):
+            if m["transmission"] > 0.0:
+                if m["transmission"] != 1.0 or m["roughness"] != 0.0:
+                    raise ValueError("only smooth full-transmission glass converts")
+                return {"type": "dielectric", "int_ior": float(m["ior"] or 1.5),
+                        "ext_ior": 1.0, "specular_transmittance": rgb(m["base"])}
+            diffuse = {"type": "diffuse", "reflectance": rgb(m["base"])}
+            mirror = {"type": "conductor", "material": "none",
+                      "specular_reflectance": rgb(m["base"])}
+            if m["metallic"] > 0.0 and m["roughness"] != 0.0:
+                raise ValueError("fuzzy metal has no Mitsuba equivalent here")
+            if m["metallic"] == 0.0:
+                inner = diffuse
+            elif m["metallic"] == 1.0:
+                inner = mirror
+            else:
+                inner = {"type": "blendbsdf", "weight": float(m["metallic"]),
+                         "bsdf_0": diffuse, "bsdf_1": mirror}
+            return {"type": "twosided", "bsdf": inner}
+
+        def attach(shape, mi_index):
+            m = self.materials[mi_index]
+            shape["bsdf"] = bsdf(m)
+            if m["emission"] is not None:
+                shape["emitter"] = {"type": "area",
+                                    "radiance": rgb([e * m["strength"] for e in m["emission"]])}
+            return shape
+
+        def obj(nm, positions, faces):
+            path = os.path.join(mesh_dir, "%s_%s.obj" % (self.name, nm))
+            with open(path, "w") as f:
+                for p in positions:
+                    f.write("v %.9g %.9g %.9g\n" % tuple(p))
+                for a, b, c in faces:
+                    f.write("f %d %d %d\n" % (a + 1, b + 1, c + 1))
+            return {"type": "obj", "filename": path, "face_normals": True}
+
+        d = {"type": "scene"}
+        for i, s in enumerate(self.shapes):
+            nm = "%s%d" % (s[0], i)
+            if s[0] == "quad":
+                c, a, b = s[1], s[2], s[3]
+                p = [c, _add(c, a), _add(_add(c, a), b), _add(c, b)]
+                d[nm] = attach(obj(nm, p, [(0, 1, 2), (0, 2, 3)]), s[4])
+            elif s[0] == "box":
+                (x0, y0, z0), (x1, y1, z1) = s[1], s[2]
+                p = [[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0],
+                     [x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]]
+                faces = []
+                for a, b, c, e in [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (3, 7, 6, 2),
+                                   (0, 4, 7, 3), (1, 2, 6, 5)]:   # = gltf_builder.box
+                    faces += [(a, b, c), (a, c, e)]
+                d[nm] = attach(obj(nm, p, faces), s[3])
+            else:
+                d[nm] = attach({"type": "sphere", "center": [float(x) for x in s[1]],
+                                "radius": float(s[2])}, s[3])
+        for i, l in enumerate(self.lights):
+            nm = "%s%d" % (l["kind"], i)
+            col = [l["intensity"] * c for c in l["color"]]
+            if l["kind"] == "point":
+                d[nm] = {"type": "point", "position": [float(x) for x in l["position"]],
+                         "intensity": rgb(col)}
+            elif l["kind"] == "directional":
+                dirn = _sub(l["target"], l["position"])
+                d[nm] = {"type": "directional", "direction": dirn, "irradiance": rgb(col)}
+            else:
+                d[nm] = {"type": "spot", "intensity": rgb(col),
+                         "cutoff_angle": math.degrees(l["outer"]),
+                         "beam_width": math.degrees(l["inner"]),
+                         "to_world": T().look_at(origin=l["position"], target=l["target"],
+                                                 up=_up_for(l["position"], l["target"]))}
+        if self.background is not None:
+            d["background"] = {"type": "constant", "radiance": rgb(self.background)}
+        c = self.camera
+        sensor = {"type": "perspective" if c["aperture"] <= 0.0 else "thinlens",
+                  "fov": math.degrees(c["yfov"]), "fov_axis": "y",
+                  "to_world": T().look_at(origin=c["eye"], target=c["target"], up=[0, 1, 0]),
+                  "sampler": {"type": "multijitter", "sample_count": spp, "seed": seed},
+                  "film": {"type": "hdrfilm", "width": self.width, "height": self.height,
+                           "pixel_format": "rgb", "rfilter": {"type": "box"}}}
+        if c["aperture"] > 0.0:
+            sensor["aperture_radius"] = float(c["aperture"])
+            sensor["focus_distance"] = float(c["focus"])
+        d["sensor"] = sensor
+        d["integrator"] = {"type": "path", "max_depth": max_bounces + 1, "hide_emitters": False}
+        return d
+
+
+def _add(a, b):
+    return [a[i] + b[i] for i in range(3)]
+
+
+def _sub(a, b):
+    return [a[i] - b[i] for i in range(3)]
+
+
+def _up_for(p, t):
+    """An up vector not parallel to the direction p -> t (for lights looking straight down)."""
+    d = _sub(t, p)
+    n = math.sqrt(sum(x * x for x in d))
+    return [0.0, 0.0, -1.0] if abs(d[1]) > 0.99 * n else [0.0, 1.0, 0.0]
+
+
+# ---- the scenes ------------------------------------------------------------------------------
+
+def _floor_and_light(s, light_strength=8.0, size=1.0, height=2.5, floor_col=(0.75, 0.75, 0.75)):
+    white = s.material("white", floor_col)
+    # The light's emitting side faces down: a x b = (x) x (z) = -Y.
+    light = s.material("light", (0.0, 0.0, 0.0), emission=(1.0, 0.85, 0.7),
+                       strength=light_strength)
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    h = size / 2
+    s.quad([-h, height, -h], [2 * h, 0, 0], [0, 0, 2 * h], light)
+    return white
+
+
+def orientation():
+    s = Scene("orientation", "row 0 is the top, column 0 the left: an emitter top-left, a "
+              "red block bottom-right", bounces=(1,))
+    _floor_and_light(s)
+    red = s.material("red", (0.8, 0.1, 0.1))
+    s.box([0.5, 0, 0.3], [1.1, 0.4, 0.9], red)
+    glow = s.material("glow", (0, 0, 0), emission=(0.2, 0.6, 1.0), strength=2.0)
+    # Facing the camera (+Z): a x b = x x y = +Z.
+    s.quad([-1.6, 1.4, -0.5], [0.6, 0, 0], [0, 0.6, 0], glow)
+    s.set_camera([0, 1.2, 4.0], [0, 0.7, 0], yfov=0.75)
+    return s
+
+
+def area_light():
+    s = Scene("area_light", "diffuse floor and wall, a block, a square emissive quad: soft "
+              "shadows (B=1) and interreflection (B=8)", bounces=(1, 8))
+    white = _floor_and_light(s, light_strength=10.0, size=1.2)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], white)   # back wall facing +Z
+    grey = s.material("grey", (0.6, 0.6, 0.5))
+    s.box([-0.4, 0, -0.4], [0.4, 0.8, 0.4], grey)
+    s.set_camera([0.5, 2.0, 4.0], [0, 0.4, 0], yfov=0.8)
+    return s
+
+
+def cornell():
+    s = Scene("cornell", "Cornell-style box, red left / green right walls, ceiling light, two "
+              "blocks: colour bleeding", bounces=(8,))
+    white = s.material("white", (0.73, 0.73, 0.73))
+    red = s.material("red", (0.65, 0.05, 0.05))
+    green = s.material("green", (0.12, 0.45, 0.15))
+    light = s.material("light", (0.78, 0.78, 0.78), emission=(1.0, 0.85, 0.6), strength=12.0)
+    w = 1.0
+    s.quad([-w, 0, w], [2 * w, 0, 0], [0, 0, -2 * w], white)          # floor, up
+    s.quad([-w, 2 * w, -w], [2 * w, 0, 0], [0, 0, 2 * w], white)      # ceiling, down
+    s.quad([-w, 0, -w], [2 * w, 0, 0], [0, 2 * w, 0], white)          # back, +Z
+    s.quad([-w, 0, w], [0, 0, -2 * w], [0, 2 * w, 0], red)            # left, +X
+    s.quad([w, 0, -w], [0, 0, 2 * w], [0, 2 * w, 0], green)           # right, -X
+    s.quad([-0.3, 2 * w - 0.005, -0.3], [0.6, 0, 0], [0, 0, 0.6], light)
+    s.box([-0.65, 0, -0.6], [-0.05, 1.2, 0.0], white)
+    s.box([0.1, 0, 0.05], [0.7, 0.6, 0.65], white)
+    s.set_camera([0, 1.0, 3.9], [0, 1.0, 0], yfov=0.7)
+    return s
+
+
+def mirror():
+    s = Scene("mirror", "tinted perfect mirrors (metallic 1, roughness 0): a sphere and a "
+              "tilted quad reflecting a coloured scene", bounces=(8,))
+    _floor_and_light(s)
+    gold = s.material("gold mirror", (0.95, 0.7, 0.35), metallic=1.0, roughness=0.0)
+    cyan = s.material("cyan mirror", (0.4, 0.8, 0.9), metallic=1.0, roughness=0.0)
+    red = s.material("red", (0.8, 0.15, 0.1))
+    blue = s.material("blue", (0.15, 0.25, 0.8))
+    s.sphere([-0.5, 0.5, 0.2], 0.5, gold)
+    s.quad([0.3, 0.0, -1.2], [1.4, 0, 0.5], [0, 1.6, 0], cyan)   # a x b has +z: faces the camera
+    s.box([0.5, 0, 0.4], [0.9, 0.4, 0.8], red)
+    s.box([-1.6, 0, -1.0], [-1.1, 0.9, -0.5], blue)
+    s.set_camera([0, 1.3, 4.0], [0, 0.5, 0], yfov=0.8)
+    return s
+
+
+def glass():
+    s = Scene("glass", "smooth glass sphere (transmission 1, ior 1.5) over a two-colour floor "
+              "and a back wall: refraction, Fresnel reflection, caustic", bounces=(8,))
+    red = s.material("red", (0.8, 0.2, 0.1))
+    blue = s.material("blue", (0.1, 0.3, 0.8))
+    light = s.material("light", (0, 0, 0), emission=(1.0, 0.9, 0.8), strength=10.0)
+    s.quad([-3, 0, 3], [3, 0, 0], [0, 0, -6], red)
+    s.quad([0, 0, 3], [3, 0, 0], [0, 0, -6], blue)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], s.material("wall", (0.7, 0.7, 0.7)))
+    s.quad([-0.6, 2.5, -0.6], [1.2, 0, 0], [0, 0, 1.2], light)
+    g = s.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5)
+    s.sphere([0.0, 0.7, 0.3], 0.7, g)
+    s.set_camera([0, 1.2, 4.0], [0, 0.6, 0], yfov=0.7)
+    return s
+
+
+def thin_lens():
+    s = Scene("thin_lens", "thin lens, aperture 0.2, focus 4.0 along the view axis; a wide "
+              "field (yfov 1.2) so that a plane and a sphere of focus differ off-axis",
+              bounces=(1,))
+    _floor_and_light(s, light_strength=12.0, size=1.5, height=3.0)
+    cols = [(0.8, 0.2, 0.2), (0.9, 0.6, 0.1), (0.2, 0.7, 0.3), (0.2, 0.4, 0.9), (0.6, 0.2, 0.8)]
+    # Camera at z = 4.5 looking down -Z: the plane of focus is z = 0.5. Spheres on it at the
+    # centre and at the edges of the view (35 degrees off-axis, where a sphere of focus would
+    # be 0.7 nearer), and others in front and behind.
+    for i, c in enumerate(cols):
+        m = s.material("ball%d" % i, c)
+        x = -2.4 + 1.2 * i
+        z = 0.5 if i % 2 == 0 else (2.0 if i == 1 else -1.5)
+        s.sphere([x, 0.25, z], 0.25, m)
+    s.set_camera([0, 0.25, 4.5], [0, 0.25, 0], yfov=1.2, aperture=0.2, focus=4.0)
+    return s
+
+
+def point_light():
+    s = Scene("point_light", "point light, intensity 6 W/sr, over a floor, a wall and a sphere; "
+              "hard shadow; B=1 (units) and B=4 (bounce)", bounces=(1, 4))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], white)
+    s.sphere([0.2, 0.5, 0.2], 0.5, s.material("orange", (0.8, 0.4, 0.1)))
+    s.point([-0.8, 1.8, 0.8], 6.0, color=(1.0, 0.9, 0.8))
+    s.set_camera([0, 1.3, 4.0], [0, 0.5, 0], yfov=0.8)
+    return s
+
+
+def directional_light():
+    s = Scene("directional", "directional light, irradiance 3 W/m^2 on a facing surface, "
+              "slanted; hard shadow", bounces=(1, 4))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], white)
+    s.sphere([0.2, 0.5, 0.2], 0.5, s.material("orange", (0.8, 0.4, 0.1)))
+    s.directional([-1.0, 2.0, 1.5], [0.0, 0.0, 0.0], 3.0, color=(0.9, 0.95, 1.0))
+    s.set_camera([0, 1.3, 4.0], [0, 0.5, 0], yfov=0.8)
+    return s
+
+
+def spot_inner():
+    s = Scene("spot_inner", "spot light (inner 0.6, outer 0.75 rad) aimed at the floor; the "
+              "camera sees only floor inside the inner cone (B=1)", bounces=(1,))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-6, 0, 6], [12, 0, 0], [0, 0, -12], white)
+    s.sphere([0.0, 0.3, 0.0], 0.3, s.material("orange", (0.8, 0.4, 0.1)))
+    s.spot([0.3, 3.0, 0.3], [0.0, 0.0, 0.0], 10.0, 0.6, 0.75)
+    # Floor within ~1.3 of the origin is inside the inner cone (3 * tan 0.6 = 2.05).
+    s.set_camera([0, 2.5, 2.0], [0, 0, 0], yfov=0.45)
+    return s
+
+
+def spot_penumbra():
+    s = Scene("spot_penumbra", "spot light seen across its whole cone, penumbra included: "
+              "KHR (squared ramp in cos) vs Mitsuba (linear in angle)", bounces=(1,))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-6, 0, 6], [12, 0, 0], [0, 0, -12], white)
+    s.spot([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 10.0, 0.3, 0.7)
+    s.set_camera([0, 4.0, 3.0], [0, 0, 0], yfov=0.75)
+    s.expect_mismatch = "spot falloff conventions differ between inner and outer cone"
+    return s
+
+
+def background():
+    s = Scene("background", "constant background radiance as the only light (drt scene extras "
+              "background vs Mitsuba constant emitter)", bounces=(8,))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.sphere([0.0, 0.5, 0.0], 0.5, s.material("green", (0.2, 0.7, 0.3)))
+    s.box([-1.3, 0, -0.8], [-0.7, 1.0, -0.2], s.material("red", (0.8, 0.2, 0.1)))
+    s.background = (0.6, 0.7, 0.9)
+    s.set_camera([0, 1.5, 4.0], [0, 0.4, 0], yfov=0.8)
+    return s
+
+
+def emissive_sphere():
+    s = Scene("emissive_sphere", "an emissive sphere (extras sphere + emissive material) lights a "
+              "floor, a wall and a diffuse sphere", bounces=(8,))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], white)
+    lamp = s.material("lamp", (0.5, 0.5, 0.5), emission=(1.0, 0.8, 0.5), strength=8.0)
+    s.sphere([-0.6, 1.3, 0.0], 0.3, lamp)
+    s.sphere([0.6, 0.45, 0.3], 0.45, s.material("blue", (0.2, 0.3, 0.8)))
+    s.set_camera([0, 1.3, 4.0], [0, 0.7, 0], yfov=0.8)
+    return s
+
+
+def aspect():
+    s = Scene("aspect", "a 2:1 image (96x48), yfov vertical, an asymmetric scene", width=96,
+              height=48, bounces=(2,))
+    _floor_and_light(s)
+    s.box([-1.8, 0, -0.5], [-1.3, 0.7, 0.0], s.material("red", (0.8, 0.1, 0.1)))
+    s.box([1.0, 0, -0.2], [1.3, 0.3, 0.1], s.material("green", (0.1, 0.7, 0.2)))
+    s.sphere([0.2, 0.4, 0.0], 0.4, s.material("blue", (0.2, 0.3, 0.8)))
+    s.set_camera([0, 1.0, 4.0], [0, 0.5, 0], yfov=0.5)
+    return s
+
+
+def metal_mix():
+    s = Scene("metal_mix", "metallic 0.5, roughness 0 (a stochastic mix of mirror and "
+              "diffuse) vs Mitsuba blendbsdf", bounces=(4,))
+    _floor_and_light(s)
+    s.sphere([0.0, 0.5, 0.0], 0.5, s.material("half", (0.9, 0.6, 0.3), metallic=0.5,
+                                              roughness=0.0))
+    s.box([0.7, 0, -1.0], [1.2, 0.8, -0.5], s.material("blue", (0.15, 0.25, 0.8)))
+    s.set_camera([0, 1.3, 4.0], [0, 0.5, 0], yfov=0.7)
+    return s
+
+
+def combined():
+    s = Scene("combined", "everything at once: Cornell box, area light, mirror and glass "
+              "spheres, emissive sphere, point light, thin lens, 4:3 image", width=80,
+              height=60, bounces=(8,))
+    white = s.material("white", (0.73, 0.73, 0.73))
+    red = s.material("red", (0.65, 0.05, 0.05))
+    green = s.material("green", (0.12, 0.45, 0.15))
+    light = s.material("light", (0.78, 0.78, 0.78), emission=(1.0, 0.85, 0.6), strength=10.0)
+    w = 1.0
+    s.quad([-w, 0, w], [2 * w, 0, 0], [0, 0, -2 * w], white)
+    s.quad([-w, 2 * w, -w], [2 * w, 0, 0], [0, 0, 2 * w], white)
+    s.quad([-w, 0, -w], [2 * w, 0, 0], [0, 2 * w, 0], white)
+    s.quad([-w, 0, w], [0, 0, -2 * w], [0, 2 * w, 0], red)
+    s.quad([w, 0, -w], [0, 0, 2 * w], [0, 2 * w, 0], green)
+    s.quad([-0.3, 2 * w - 0.005, -0.3], [0.6, 0, 0], [0, 0, 0.6], light)
+    s.sphere([-0.45, 0.35, -0.3], 0.35, s.material("mirror", (0.9, 0.9, 0.8), metallic=1.0,
+                                                   roughness=0.0))
+    s.sphere([0.45, 0.3, 0.35], 0.3, s.material("glass", (1, 1, 1), roughness=0.0,
+                                                transmission=1.0, ior=1.5))
+    s.sphere([0.5, 1.5, -0.5], 0.12, s.material("lamp", (0.5, 0.5, 0.5),
+                                                emission=(0.5, 0.7, 1.0), strength=10.0))
+    s.box([-0.2, 0, -0.9], [0.3, 0.8, -0.5], white)
+    s.point([-0.6, 1.6, 0.6], 0.8, color=(1.0, 0.8, 0.6))
+    s.set_camera([0, 1.0, 3.9], [0, 0.9, 0], yfov=0.6, aperture=0.05, focus=3.6)
+    return s
+
+
+ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
+       directional_light, spot_inner, spot_penumbra, background, emissive_sphere, aspect,
+       metal_mix, combined]
+
+
+def scenes():
+    return [f() for f in ALL]
