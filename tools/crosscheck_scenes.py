@@ -118,11 +118,12 @@ class Scene:
             return {"type": "rgb", "value": [float(x) for x in v]}
 
         def bsdf(m):
-            if m["transmission"] > 0.0:
-                if m["transmission"] != 1.0 or m["roughness"] != 0.0:
-                    raise ValueError("only smooth full-transmission glass converts")
-                return {"type": "dielectric", "int_ior": float(m["ior"] or 1.5),
-                        "ext_ior": 1.0, "specular_transmittance": rgb(m["base"])}
+            glass = None
+            if m["transmission"] > 0.0:  # the front (outward normal) side is outside
+                if m["roughness"] != 0.0:
+                    raise ValueError("only smooth glass converts")
+                glass = {"type": "dielectric", "int_ior": float(m["ior"] or 1.5),
+                         "ext_ior": 1.0, "specular_transmittance": rgb(m["base"])}
             diffuse = {"type": "diffuse", "reflectance": rgb(m["base"])}
             mirror = {"type": "conductor", "material": "none",
                       "specular_reflectance": rgb(m["base"])}
@@ -135,7 +136,14 @@ class Scene:
             else:
                 inner = {"type": "blendbsdf", "weight": float(m["metallic"]),
                          "bsdf_0": diffuse, "bsdf_1": mirror}
-            return {"type": "twosided", "bsdf": inner}
+            rest = {"type": "twosided", "bsdf": inner}
+            if glass is None:
+                return rest
+            if m["transmission"] >= 1.0:
+                return glass
+            # drt: the glass lobe with probability t, else the metallic/diffuse one.
+            return {"type": "blendbsdf", "weight": float(m["transmission"]), "bsdf_0": rest,
+                    "bsdf_1": glass}
 
         def attach(shape, mi_index):
             m = self.materials[mi_index]
@@ -410,6 +418,34 @@ def aspect():
     return s
 
 
+def emitter_sides():
+    s = Scene("emitter_sides", "emissive quads seen from the front and from the back (single-"
+              "sided emission: the counter-clockwise front emits), B=0 and B=8",
+              bounces=(0, 8))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], white)
+    lamp = s.material("lamp", (0.6, 0.6, 0.6), emission=(1.0, 0.7, 0.4), strength=4.0)
+    s.quad([-1.4, 0.4, 0.0], [0.8, 0, 0], [0, 0.8, 0], lamp)    # front (+Z) to the camera
+    s.quad([0.6, 0.4, 0.0], [0, 0.8, 0], [0.8, 0, 0], lamp)     # front (-Z) to the wall
+    s.set_camera([0, 1.0, 4.0], [0, 0.7, 0], yfov=0.8)
+    return s
+
+
+def glass_tinted():
+    s = Scene("glass_tinted", "tinted glass (albedo tints each transmission), and a half-"
+              "transmissive sphere (transmission 0.5 over diffuse) vs Mitsuba blendbsdf",
+              bounces=(8,))
+    _floor_and_light(s, light_strength=10.0)
+    s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], s.material("wall", (0.6, 0.7, 0.6)))
+    s.sphere([-0.6, 0.5, 0.2], 0.5, s.material("tinted", (0.6, 0.9, 0.7), roughness=0.0,
+                                                transmission=1.0, ior=1.5))
+    s.sphere([0.6, 0.5, 0.0], 0.5, s.material("half", (0.8, 0.5, 0.3), roughness=0.0,
+                                               transmission=0.5, ior=1.33))
+    s.set_camera([0, 1.2, 4.0], [0, 0.5, 0], yfov=0.7)
+    return s
+
+
 def metal_mix():
     s = Scene("metal_mix", "metallic 0.5, roughness 0 (a stochastic mix of mirror and "
               "diffuse) vs Mitsuba blendbsdf", bounces=(4,))
@@ -449,8 +485,8 @@ def combined():
 
 
 ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
-       directional_light, spot_inner, spot_penumbra, background, emissive_sphere, aspect,
-       metal_mix, combined]
+       directional_light, spot_inner, spot_penumbra, background, emissive_sphere, emitter_sides, aspect,
+       metal_mix, glass_tinted, combined]
 
 
 def scenes():
