@@ -17,8 +17,8 @@
 
 namespace drt {
 
-// Lattice points of one band at most: 16 bytes each (colour, state) plus 4 on the list, so a
-// band stays under 80 MiB even where the device would allow more, and a level's claims fit
+// Lattice points of one band at most: 16 bytes each (colour, state) plus 6 on the lists, so a
+// band stays under 92 MiB even where the device would allow more, and a level's claims fit
 // one indirect dispatch of at most 65535 workgroups.
 constexpr uint64_t MAX_BAND_POINTS = 65535ull * gpu::ADAPTIVE_WORKGROUP_SIZE;
 // Workgroups of one dispatch along x (Vulkan guarantees 65535).
@@ -75,7 +75,7 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     color_ = vk::Buffer(ctx, band_points_ * 12, usage, "adaptive lattice colours");
     state_ = vk::Buffer(ctx, band_points_ * 4, usage, "adaptive lattice states");
-    list_ = vk::Buffer(ctx, (band_points_ + gpu::ADAPTIVE_LIST_ITEMS) * 4,
+    list_ = vk::Buffer(ctx, (gpu::ADAPTIVE_LIST_ITEMS + band_points_ + 2 * (band_points_ / 4)) * 4,
                        usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, "adaptive trace list");
     scratch_ = vk::Buffer(ctx, pixels * 16, usage, "adaptive pixel estimates");
     scratch_.fill_zero();
@@ -140,6 +140,7 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
     p.pass = pass;
     p.depth = settings_.depth;
     p.threshold = settings_.threshold;
+    p.capacity = static_cast<uint32_t>(band_points_);
     // Pass 0 is the lattice of the pixel corners; a shifted lattice starts a cell to the left
     // and above so that it still covers the image: origin = shift - 1 in [-1, 0).
     const glm::vec2 o = shift(pass, seed);
@@ -173,22 +174,32 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         barrier(cmd);
         p.mode = gpu::ADAPTIVE_TRACE_COARSE;
         dispatch(cmd, p, (p.cells_x + 1) * (p.band_rows + 1));
-        // Level by level: decide (claims the next level's points onto the list), size the
-        // trace from the list's count, trace.
-        for (uint32_t level = 0; level < settings_.depth; ++level) {
+        // Level by level: decide (level 0: every cell; then the children of the cells the
+        // level above subdivided), which claims the next level's points; size the trace from
+        // the claims and the next decide from the subdivided cells, on the device; trace.
+        const uint32_t levels = settings_.threshold >= 3.0f ? 0 : settings_.depth;
+        for (uint32_t level = 0; level < levels; ++level) {
+            const uint32_t cells = 4 + 4 * (level & 1); // this level's list of subdivided cells
             barrier(cmd);
             vkCmdFillBuffer(cmd, list_.handle(), 0, 4, 0);
+            vkCmdFillBuffer(cmd, list_.handle(), 4 * cells, 4, 0);
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_DECIDE;
             p.level = level;
-            dispatch(cmd, p, (p.cells_x << level) * (p.band_rows << level));
+            if (level == 0) {
+                dispatch(cmd, p, p.cells_x * p.band_rows);
+            } else {
+                p.first = 0;
+                p.count = UINT32_MAX; // the kernel reads the count from the list
+                pipeline_->dispatch_indirect(cmd, &p, list_, 4 * (4 + 4 * ((level - 1) & 1) + 1));
+            }
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_ARGS;
             dispatch(cmd, p, 1);
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_TRACE_LIST;
             p.first = 0;
-            p.count = UINT32_MAX; // the kernel reads the count from the list
+            p.count = UINT32_MAX;
             pipeline_->dispatch_indirect(cmd, &p, list_, 4);
         }
         // The pixel rows this band's cells reach: a shifted cell row r covers parts of pixel

@@ -762,7 +762,9 @@ void Viewer::apply_changes() {
         preview_.reset();
         uint32_t saved = flat_.features;
         flat_.features = f;
-        renderer_ = std::make_unique<Renderer>(ctx_, flat_, globals(), sampler_);
+        renderer_ = std::make_unique<Renderer>(
+            ctx_, flat_, globals(), sampler_, 1u,
+            AdaptiveSettings{o_.adaptive_threshold, o_.adaptive_depth});
         flat_.features = saved;
         renderer_sampler_ = sampler_;
         renderer_features_ = f;
@@ -831,7 +833,9 @@ double Viewer::render_slice() {
             uint32_t saved = flat_.features;
             flat_.features = renderer_features_;
             preview_ =
-                std::make_unique<Renderer>(ctx_, flat_, globals(p.width, p.height), sampler_);
+                std::make_unique<Renderer>(ctx_, flat_, globals(p.width, p.height), sampler_, 1u,
+                                           AdaptiveSettings{o_.adaptive_threshold,
+                                                            o_.adaptive_depth});
             flat_.features = saved;
             bind_display();
         }

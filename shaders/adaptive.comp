@@ -73,17 +73,30 @@ void claim(uvec2 p) {
         list[ADAPTIVE_LIST_ITEMS + atomicAdd(list[0], 1u)] = i;
 }
 
-// Cell `id` of level l (size S / 2^l): when its parent was subdivided (the parent's centre,
-// one of this cell's corners, was traced) and its corners differ, claim its five new points.
+// Where cells list r (layout.h) starts in the list buffer, and where its count lives.
+uint cells_start(uint r) {
+    return ADAPTIVE_LIST_ITEMS + params.capacity + r * (params.capacity / 4u);
+}
+uint cells_count(uint r) { return 4u + 4u * r; }
+
+// A cell of level l (size S / 2^l): level 0, cell `id` of the band; level l > 0, child id % 4
+// of the id / 4-th cell that level l - 1 subdivided (listed by its centre). When its corners
+// differ, claim its five new points, and list it when its children are to be decided.
 // "Differ": the largest difference over the 6 pairs of corners (edges and diagonals) is at
 // least the threshold; a threshold of 3 never subdivides (course notes).
 void decide(uint id) {
     uint l = params.level;
     uint n = fine() >> l;
-    uint columns = params.cells_x << l;
-    uvec2 c = uvec2(id % columns, id / columns);
-    uvec2 o = c * n;
-    if (l > 0u && !traced((c >> 1u) * (2u * n) + n)) return;
+    uvec2 o;
+    if (l == 0u) {
+        o = uvec2(id % params.cells_x, id / params.cells_x) * n;
+    } else {
+        uint r = (l - 1u) & 1u;
+        if (id >= 4u * list[cells_count(r)]) return; // the last workgroup's spare invocations
+        uint centre = list[cells_start(r) + id / 4u];
+        uvec2 c = uvec2(centre % row_length(), centre / row_length());
+        o = c - uvec2(n) + uvec2(id & 1u, (id >> 1u) & 1u) * n;
+    }
     if (params.threshold >= 3.0) return;
     vec3 k0 = point_color(o), k1 = point_color(o + uvec2(n, 0u));
     vec3 k2 = point_color(o + uvec2(0u, n)), k3 = point_color(o + uvec2(n, n));
@@ -97,6 +110,10 @@ void decide(uint id) {
     claim(o + uvec2(h, n));
     claim(o + uvec2(0u, h));
     claim(o + uvec2(n, h));
+    if (l + 1u < params.depth) {
+        uint r = l & 1u;
+        list[cells_start(r) + atomicAdd(list[cells_count(r)], 1u)] = point_index(o + uvec2(h, h));
+    }
 }
 
 // Bits 0, 2, 4, ... of m (one coordinate of a Morton index, up to 16 bits).
@@ -188,6 +205,10 @@ void main() {
         list[1] = (list[0] + ADAPTIVE_WORKGROUP_SIZE - 1u) / ADAPTIVE_WORKGROUP_SIZE;
         list[2] = 1u;
         list[3] = 1u;
+        uint c = cells_count(params.level & 1u); // the cells of this level that subdivided
+        list[c + 1u] = (4u * list[c] + ADAPTIVE_WORKGROUP_SIZE - 1u) / ADAPTIVE_WORKGROUP_SIZE;
+        list[c + 2u] = 1u;
+        list[c + 3u] = 1u;
     } else if (params.mode == ADAPTIVE_RESOLVE) {
         uint x = id % globals.width, y = params.pixel_row0 + id / globals.width;
         scratch[y * globals.width + x] += vec4(resolve(x, y), 0.0);

@@ -234,15 +234,20 @@ struct DispatchParams {
 
 // ---- The adaptive sampler (shaders/adaptive.comp, host/adaptive.cpp) ----------------------------
 // Its kernel binds the render set plus these: the lattice of one band of rows (rgb as 3 floats
-// per point, and a state per point), the list of points to trace next (element 0 counts them,
-// 1-3 are the indirect dispatch that traces them, the points follow from ADAPTIVE_LIST_ITEMS)
-// and one vec4 per pixel that collects a pass's estimate across bands.
+// per point, and a state per point), the lists (below) and one vec4 per pixel that collects a
+// pass's estimate across bands.
+// The list buffer: [0] counts the points to trace next, [1-3] is the indirect dispatch that
+// traces them; two lists of subdivided cells (ping-pong between levels) count at [4 + 4r] with
+// their children's decide dispatch at [5 + 4r .. 7 + 4r], r = 0, 1. The points follow from
+// ADAPTIVE_LIST_ITEMS (capacity: a band's points), then cells list r from
+// ADAPTIVE_LIST_ITEMS + capacity + r * capacity / 4 (a level below the finest has at most a
+// quarter of the band's points as cells).
 DRT_CONST uint ADAPTIVE_BINDING_COLOR = BINDING_COUNT + 0u;   // float[3 * points]
 DRT_CONST uint ADAPTIVE_BINDING_STATE = BINDING_COUNT + 1u;   // uint[points]: ADAPTIVE_POINT_*
-DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[4 + points]
+DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[12 + 1.5 points]
 DRT_CONST uint ADAPTIVE_BINDING_SCRATCH = BINDING_COUNT + 3u; // vec4[pixels]
 DRT_CONST uint ADAPTIVE_BINDING_COUNT = BINDING_COUNT + 4u;
-DRT_CONST uint ADAPTIVE_LIST_ITEMS = 4;
+DRT_CONST uint ADAPTIVE_LIST_ITEMS = 12;
 
 DRT_CONST uint ADAPTIVE_POINT_NONE = 0;    // not needed (yet)
 DRT_CONST uint ADAPTIVE_POINT_CLAIMED = 1; // needed, on the list, not traced yet
@@ -250,11 +255,12 @@ DRT_CONST uint ADAPTIVE_POINT_DONE = 2;    // traced: its colour is valid
 
 // What one dispatch of the adaptive kernel does (AdaptiveParams.mode).
 DRT_CONST uint ADAPTIVE_TRACE_COARSE = 0; // trace the band's pixel-corner points not yet traced
-DRT_CONST uint ADAPTIVE_DECIDE = 1;       // cells of one level: subdivide? claim the new points
+DRT_CONST uint ADAPTIVE_DECIDE = 1; // cells of a level (level > 0: the children of the cells
+                                    // subdivided at level - 1): subdivide? claim new points
 DRT_CONST uint ADAPTIVE_TRACE_LIST = 2;   // trace the claimed points
 DRT_CONST uint ADAPTIVE_RESOLVE = 3;      // add the band's area-weighted cells to the pixels
 DRT_CONST uint ADAPTIVE_COMMIT = 4;       // add each pixel's pass estimate (count 1) to accum
-DRT_CONST uint ADAPTIVE_ARGS = 5;         // the indirect dispatch of ADAPTIVE_TRACE_LIST
+DRT_CONST uint ADAPTIVE_ARGS = 5; // indirect dispatches: trace the claims, decide the children
 DRT_CONST uint ADAPTIVE_WORKGROUP_SIZE = 64; // 1D dispatches: invocation = first + global id
 DRT_CONST uint ADAPTIVE_MAX_DEPTH = 6;
 
@@ -276,9 +282,9 @@ struct AdaptiveParams {
     float origin_x; // film position of lattice point (0, 0), in pixels
     float origin_y;
     float threshold;
-    uint pixel_row0; // ADAPTIVE_RESOLVE: the pixel rows [pixel_row0, pixel_row0 + rows) it adds to
+    uint pixel_row0; // ADAPTIVE_RESOLVE: the first pixel row it adds to
+    uint capacity;   // lattice points a band may hold (the list buffer's layout)
     uint pad0;
-    uint pad1;
 };
 
 // ---- The viewer's display kernel (shaders/display.comp) ----------------------------------------
