@@ -169,6 +169,20 @@ TEST(Adaptive, BandsChangeNothing) {
     EXPECT_EQ(whole.image.rgba, banded.image.rgba);
 }
 
+TEST(Adaptive, AreaWeightsCoverEveryPixelAtTheDeepestLevel) {
+    // A flat emitter fills the view: every pixel is exactly 1 when the leaves' area weights sum
+    // to 1, including shifted passes (a pixel over parts of 4 cells) at depth 6, threshold 0,
+    // where a pixel's resolve visits the most leaves (65^2): a resolve cut short by lavapipe's
+    // loop limit would leave it below 1.
+    Scene s = stripe_scene(-100, 100);
+    Result r = render_adaptive(s, 0.0f, 6, 3, 0, 4, 4);
+    EXPECT_EQ(r.primary_rays,
+              uint64_t(64 * 4 + 1) * (64 * 4 + 1) + 2 * uint64_t(64 * 5 + 1) * (64 * 5 + 1));
+    for (uint32_t y = 0; y < 4; ++y)
+        for (uint32_t x = 0; x < 4; ++x)
+            EXPECT_NEAR(pixel(r.image, x, y).x, 1.0f, 1e-6) << x << " " << y;
+}
+
 TEST(Adaptive, DefaultSceneIsFinite) {
     // Every feature of the demo scene through the adaptive kernel: no NaN or Inf, silent
     // validation, and more rays than lattice points (bounces and shadow rays are counted).
