@@ -63,6 +63,10 @@ class Scene:
     def sphere(self, centre, radius, mat):
         self.shapes.append(("sphere", centre, radius, mat))
 
+    def mesh(self, positions, indices, normals, mat):
+        """Triangles (counter-clockwise front) with per-vertex shading normals."""
+        self.shapes.append(("mesh", positions, indices, normals, mat))
+
     def point(self, position, intensity, color=(1, 1, 1)):
         self.lights.append(dict(kind="point", position=position, intensity=intensity,
                                 color=color))
@@ -93,6 +97,8 @@ class Scene:
                 g.node(nm, g.quad(nm, list(s[1]), list(s[2]), list(s[3]), mats[s[4]]))
             elif s[0] == "box":
                 g.node(nm, g.box(nm, list(s[1]), list(s[2]), mats[s[3]]))
+            elif s[0] == "mesh":
+                g.node(nm, g.mesh(nm, s[1], s[2], mats[s[4]], normals=s[3]))
             else:
                 g.sphere(nm, list(s[1]), s[2], mats[s[3]])
         for i, l in enumerate(self.lights):
@@ -153,14 +159,20 @@ class Scene:
                                     "radiance": rgb([e * m["strength"] for e in m["emission"]])}
             return shape
 
-        def obj(nm, positions, faces):
+        def obj(nm, positions, faces, normals=None):
             path = os.path.join(mesh_dir, "%s_%s.obj" % (self.name, nm))
             with open(path, "w") as f:
                 for p in positions:
                     f.write("v %.9g %.9g %.9g\n" % tuple(p))
+                for n in normals or []:
+                    f.write("vn %.9g %.9g %.9g\n" % tuple(n))
                 for a, b, c in faces:
-                    f.write("f %d %d %d\n" % (a + 1, b + 1, c + 1))
-            return {"type": "obj", "filename": path, "face_normals": True}
+                    if normals:
+                        f.write("f %d//%d %d//%d %d//%d\n" % (a + 1, a + 1, b + 1, b + 1,
+                                                               c + 1, c + 1))
+                    else:
+                        f.write("f %d %d %d\n" % (a + 1, b + 1, c + 1))
+            return {"type": "obj", "filename": path, "face_normals": not normals}
 
         d = {"type": "scene"}
         for i, s in enumerate(self.shapes):
@@ -178,6 +190,10 @@ class Scene:
                                    (0, 4, 7, 3), (1, 2, 6, 5)]:   # = gltf_builder.box
                     faces += [(a, b, c), (a, c, e)]
                 d[nm] = attach(obj(nm, p, faces), s[3])
+            elif s[0] == "mesh":
+                idx = s[2]
+                faces = [(idx[k], idx[k + 1], idx[k + 2]) for k in range(0, len(idx), 3)]
+                d[nm] = attach(obj(nm, s[1], faces, s[3]), s[4])
             else:
                 d[nm] = attach({"type": "sphere", "center": [float(x) for x in s[1]],
                                 "radius": float(s[2])}, s[3])
@@ -446,6 +462,47 @@ def glass_tinted():
     return s
 
 
+def uv_sphere(centre, radius, rings=8, segments=16):
+    """A coarse UV sphere: positions, counter-clockwise (outward) indices, smooth normals."""
+    pos, nrm, idx = [], [], []
+    for i in range(rings + 1):
+        th = math.pi * i / rings
+        for j in range(segments + 1):
+            ph = 2 * math.pi * j / segments
+            n = [math.sin(th) * math.cos(ph), math.cos(th), math.sin(th) * math.sin(ph)]
+            nrm.append(n)
+            pos.append([centre[k] + radius * n[k] for k in range(3)])
+    for i in range(rings):
+        for j in range(segments):
+            a = i * (segments + 1) + j
+            b, c, d = a + segments + 1, a + segments + 2, a + 1
+            for t in ((a, b, c), (a, c, d)):
+                p0, p1, p2 = (pos[t[0]], pos[t[1]], pos[t[2]])
+                e1, e2 = _sub(p1, p0), _sub(p2, p0)
+                cr = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                      e1[0] * e2[1] - e1[1] * e2[0]]
+                if sum(x * x for x in cr) < 1e-16:
+                    continue  # degenerate at a pole
+                out = _sub(p0, centre)
+                if sum(cr[k] * out[k] for k in range(3)) < 0:
+                    t = (t[0], t[2], t[1])
+                idx += list(t)
+    return pos, idx, nrm
+
+
+def smooth_normals():
+    s = Scene("smooth_normals", "a coarse triangle-mesh sphere with per-vertex NORMALs (shading "
+              "normals), diffuse and mirror, under an area light", bounces=(8,))
+    _floor_and_light(s, light_strength=10.0)
+    p, i, n = uv_sphere([-0.6, 0.55, 0.0], 0.55)
+    s.mesh(p, i, n, s.material("orange", (0.8, 0.4, 0.1)))
+    p, i, n = uv_sphere([0.6, 0.55, 0.0], 0.55)
+    s.mesh(p, i, n, s.material("mirror", (0.9, 0.9, 0.9), metallic=1.0, roughness=0.0))
+    s.box([-0.3, 0, -1.3], [0.3, 1.0, -0.9], s.material("blue", (0.15, 0.25, 0.8)))
+    s.set_camera([0, 1.2, 4.0], [0, 0.5, 0], yfov=0.7)
+    return s
+
+
 def metal_mix():
     s = Scene("metal_mix", "metallic 0.5, roughness 0 (a stochastic mix of mirror and "
               "diffuse) vs Mitsuba blendbsdf", bounces=(4,))
@@ -486,7 +543,7 @@ def combined():
 
 ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
        directional_light, spot_inner, spot_penumbra, background, emissive_sphere, emitter_sides, aspect,
-       metal_mix, glass_tinted, combined]
+       metal_mix, glass_tinted, smooth_normals, combined]
 
 
 def scenes():
