@@ -15,10 +15,14 @@ struct Hit {
     vec2 bary; // triangle barycentrics of p1, p2
 };
 
-// Tests primitive `prim` and shortens hit.t when it is nearer.
-bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit) {
+// Tests primitive `prim` and shortens hit.t when it is nearer. `from` is the primitive the ray
+// leaves (NONE for camera rays): a flat triangle cannot be met again by a ray leaving it, and a
+// ray leaving a sphere meets it again only at the far root, and only going inwards. Skipping
+// those roots makes leaving a surface exact whatever the rounding of the ray origin.
+bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, inout Hit hit) {
     float t;
     if (!HAS_SPHERES || prim < globals.num_triangles) {
+        if (prim == from) return false;
         Triangle tri = triangle_at(prim, ray.time);
         vec2 bary;
         if (intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary)) {
@@ -29,7 +33,9 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit)
         }
     } else {
         Sphere s = sphere_at(prim - globals.num_triangles, ray.time);
-        if (intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, t)) {
+        bool leaving = prim == from;
+        if (leaving && dot(ray.dir, ray.origin - s.center) >= 0.0) return false; // outwards
+        if (intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, leaving, t)) {
             hit.t = t;
             hit.prim = prim;
             hit.bary = vec2(0.0);
@@ -40,7 +46,7 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, inout Hit hit)
 }
 
 // Nearest hit in (t_min, t_max); or, with any_hit, whether anything lies there at all.
-bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
+bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, out Hit hit) {
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
@@ -54,13 +60,16 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
     uint stack[BVH_STACK_SIZE];
     uint sp = 0u;
     uint node = 0u;
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (true) {
         loop_iterations++;
         BvhNode n = nodes[node];
         if (n.count > 0u) {
+            loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
             for (uint i = 0u; i < n.count; ++i) {
                 loop_iterations++;
-                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, hit) && any_hit)
+                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, from, hit) &&
+                    any_hit)
                     return true;
             }
             if (sp == 0u) break;
@@ -90,13 +99,15 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, out Hit hit) {
     return hit.prim != NONE;
 }
 
-bool trace_closest(Ray ray, float t_min, float t_max, out Hit hit) {
-    return traverse(ray, t_min, t_max, false, hit);
+// Nearest hit of a ray leaving primitive `from` (NONE: from the camera).
+bool trace_closest(Ray ray, float t_min, float t_max, uint from, out Hit hit) {
+    return traverse(ray, t_min, t_max, false, from, hit);
 }
 
-bool occluded(Ray ray, float t_min, float t_max) {
+// Whether anything lies along the ray in (t_min, t_max), for a ray leaving `from`.
+bool occluded(Ray ray, float t_min, float t_max, uint from) {
     Hit hit;
-    return traverse(ray, t_min, t_max, true, hit);
+    return traverse(ray, t_min, t_max, true, from, hit);
 }
 
 #endif

@@ -15,11 +15,15 @@ const uint ROULETTE_DEPTH = 3u;
 
 // Spawn point off a surface (Waechter & Binder, "A Fast and Robust Method for Avoiding
 // Self-Intersection", Ray Tracing Gems ch. 6): move p along n by a few float ULPs, which
-// scales with |p| and so holds near the origin and 10^5 units away alike.
+// scales with |p| and so holds near the origin and 10^5 units away alike. Their int_scale of
+// 256 ULPs covers a hit point rebuilt from the ray (o + t d); drt rebuilds it from the
+// primitive (barycentrics, or projected onto the sphere), good to a few ULPs (pbrt-v3 3.9.2),
+// so 16 suffice, and keep the lift to 0.016 units 10^4 units away (256 lifted shadow rays by
+// 0.25 there, over the occluders of a unit-sized scene).
 vec3 offset_ray(vec3 p, vec3 n) {
     const float origin = 1.0 / 32.0;
     const float float_scale = 1.0 / 65536.0;
-    const float int_scale = 256.0;
+    const float int_scale = 16.0;
     ivec3 of_i = ivec3(int_scale * n);
     vec3 p_i = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -of_i.x : of_i.x)),
                     intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -of_i.y : of_i.y)),
@@ -36,6 +40,17 @@ float power_heuristic(float a, float b) {
 }
 
 float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
+
+// The shadow ray from the offset origin to the point `dist` along `dir` from p, stopping just
+// short of it. Aiming from the ray's real origin matters: the offset grows with |p| (far from
+// the origin it is a good fraction of a unit), and a ray from there that kept p's distance
+// would reach the light's own surface and call it an occluder. dist 1e30: a direction only.
+bool shadowed(vec3 origin, vec3 p, vec3 dir, float dist, float time, uint from) {
+    if (dist >= 1e30) return occluded(Ray(origin, dir, time), 0.0, 1e30, from);
+    vec3 to = (p + dir * dist) - origin;
+    float d = length(to);
+    return d > 0.0 && occluded(Ray(origin, to / d, time), 0.0, d * (1.0 - 1e-4), from);
+}
 
 struct SurfaceHit {
     vec3 p;        // position, recomputed from the primitive for precision
@@ -77,18 +92,18 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // Direct light at a diffuse vertex: LIGHT_SAMPLES area-light samples and every punctual light,
 // each with a shadow ray. n is the shading normal and ng the geometric normal, both facing the
 // viewer. With n light samples, MIS weighs the light strategy by n * pdf (Veach 9.2.4).
-vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, inout Sampler s,
-                  inout uint rays) {
+vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
+                  inout Sampler s, inout uint rays) {
     vec3 result = vec3(0.0);
     vec3 origin = offset_ray(p, ng);
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint k = 0u; HAS_AREA_LIGHTS && k < LIGHT_SAMPLES && globals.num_lights > 0u; ++k) {
         loop_iterations++;
         LightSample ls = sample_area_light(p, time, s);
         float cos_s = dot(n, ls.dir);
         if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
             rays++;
-            Ray shadow = Ray(origin, ls.dir, time);
-            if (!occluded(shadow, 0.0, ls.dist * (1.0 - 1e-4))) {
+            if (!shadowed(origin, p, ls.dir, ls.dist, time, from)) {
                 float bsdf_pdf = cos_s / PI;
                 float w = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf);
                 result += (albedo / PI) * ls.radiance * cos_s * w / (float(LIGHT_SAMPLES) * ls.pdf);
@@ -96,15 +111,14 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, inout Sample
         }
     }
     if (HAS_PUNCTUAL_LIGHTS) {
+        loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
         for (uint i = 0u; i < globals.num_punctual; ++i) {
             loop_iterations++;
             LightSample ls = sample_punctual(i, p, time);
             float cos_s = dot(n, ls.dir);
             if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
             rays++;
-            Ray shadow = Ray(origin, ls.dir, time);
-            float t_max = ls.dist < 1e30 ? ls.dist * (1.0 - 1e-4) : 1e30;
-            if (!occluded(shadow, 0.0, t_max)) result += (albedo / PI) * ls.radiance * cos_s;
+            if (!shadowed(origin, p, ls.dir, ls.dist, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
         }
     }
     return result;
@@ -117,11 +131,13 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
     bool specular = true; // the previous vertex was the camera or a specular lobe: no MIS
     float prev_pdf = 0.0; // solid-angle pdf of the diffuse direction that led here
     vec3 prev_p = ray.origin;
+    uint from = NONE; // the primitive the ray leaves
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint depth = 0u;; ++depth) {
         loop_iterations++;
         Hit hit;
         rays++;
-        if (!trace_closest(ray, 0.0, 1e30, hit)) {
+        if (!trace_closest(ray, 0.0, 1e30, from, hit)) {
             L += beta * globals.background.rgb;
             break;
         }
@@ -152,7 +168,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             if (!scatter_metal(m, ray.dir, ns, ng, s, dir, weight)) break;
             specular = true;
         } else {
-            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, ray.time, s, rays);
+            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, ray.time, hit.prim, s, rays);
             dir = cosine_hemisphere(ns, next_2d(s));
             float cos_o = dot(dir, ns);
             if (cos_o <= 0.0 || dot(dir, ng) <= 0.0) break;
@@ -168,6 +184,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         }
         if (max3(beta) <= 0.0) break;
         prev_p = sh.p;
+        from = hit.prim;
         // Leave on the side the new direction goes: transmission crosses the surface.
         ray.origin = offset_ray(sh.p, dot(dir, ng) > 0.0 ? ng : -ng);
         ray.dir = dir;

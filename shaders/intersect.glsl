@@ -64,9 +64,10 @@ bool intersect_triangle(vec3 org, RayShear sh, vec3 p0, vec3 p1, vec3 p2, float 
     return true;
 }
 
-// Nearest hit of the sphere in (t_min, t_max); the ray direction is unit length.
+// Nearest hit of the sphere in (t_min, t_max); the ray direction is unit length. far_only: only
+// the far root counts (a ray leaving the sphere's surface inwards).
 bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min, float t_max,
-                      out float t) {
+                      bool far_only, out float t) {
     t = 0.0;
     vec3 f = org - centre;
     float b = -dot(f, dir);
@@ -82,7 +83,7 @@ bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min
         t0 = t1;
         t1 = tmp;
     }
-    if (t0 > t_min && t0 < t_max) {
+    if (!far_only && t0 > t_min && t0 < t_max) {
         t = t0;
         return true;
     }

@@ -20,6 +20,7 @@ struct LightSample {
 uint pick_light(float u) {
     uint lo = 0u;
     uint hi = globals.num_lights - 1u;
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (lo < hi) {
         loop_iterations++;
         uint mid = (lo + hi) / 2u;

@@ -20,6 +20,7 @@ Affine motion_at(uint track, float time) {
     uint hi = tr.first + tr.count - 1u;
     if (time <= motion_keys[lo].time) return Affine(motion_keys[lo].row0, motion_keys[lo].row1, motion_keys[lo].row2);
     if (time >= motion_keys[hi].time) return Affine(motion_keys[hi].row0, motion_keys[hi].row1, motion_keys[hi].row2);
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (hi - lo > 1u) { // invariant: key[lo].time <= time < key[hi].time
         loop_iterations++;
         uint mid = (lo + hi) / 2u;

@@ -48,6 +48,7 @@ void main() {
     // before that sum could pass LOOP_BUDGET; `costliest` is the largest such sum one sample
     // has cost so far.
     uint costliest = 0u;
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint index = first;; ++index) {
         loop_iterations++;
         bool more = index < last;

@@ -47,6 +47,7 @@ uint permute(uint i, uint l, uint p) {
     w |= w >> 4u;
     w |= w >> 8u;
     w |= w >> 16u;
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     do {
         loop_iterations++;
         i ^= p;
@@ -103,6 +104,7 @@ vec2 regular_2d(Sampler s) {
 uint sobol_dim1(uint index) {
     uint v = 1u << 31u;
     uint result = 0u;
+    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint i = index; i != 0u; i >>= 1u) {
         loop_iterations++;
         if ((i & 1u) != 0u) result ^= v;

@@ -248,7 +248,7 @@ TEST(Stability, DISABLED_SceneHundredThousandUnitsAwayRendersLikeAtTheOrigin) {
     expect_like_origin("offset 1e5", dvec3(1e5, 1e5, -1e5), 1.0);
 }
 
-TEST(Stability, DISABLED_MillimetreScaleSceneRendersLikeAtMetreScale) {
+TEST(Stability, MillimetreScaleSceneRendersLikeAtMetreScale) {
     expect_like_origin("scale 1e-3", dvec3(0), 1e-3);
 }
 
@@ -508,7 +508,7 @@ TEST(Stability, LongAccumulationOfAConstantIsExact) {
 // limit (render.cpp LAVAPIPE_LOOP_LIMIT) reached inside permute()'s cycle walk over 10^5 strata,
 // whose length is unbounded (geometric) and so not covered by the 2 x costliest margin of
 // render.comp's budget. Enable when fixed.
-TEST(Stability, DISABLED_LongJitteredAccumulationOfAConstantIsExact) {
+TEST(Stability, LongJitteredAccumulationOfAConstantIsExact) {
     expect_exact_accumulation(gpu::SAMPLER_JITTERED);
 }
 

@@ -22,7 +22,8 @@ void main() {
         if (intersect_triangle(c.origin.xyz, sh, c.p0.xyz, c.p1.xyz, c.p2.xyz, c.t_min, c.t_max, t, b))
             r = IntersectResult(1u, t, b.x, b.y);
     } else {
-        if (intersect_sphere(c.origin.xyz, c.dir.xyz, c.p0.xyz, c.p0.w, c.t_min, c.t_max, t))
+        if (intersect_sphere(c.origin.xyz, c.dir.xyz, c.p0.xyz, c.p0.w, c.t_min, c.t_max, false,
+                             t))
             r = IntersectResult(1u, t, 0.0, 0.0);
     }
     results[i] = r;

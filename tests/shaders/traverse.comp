@@ -17,13 +17,13 @@ void main() {
     Ray ray = Ray(cases[i].origin.xyz, cases[i].dir.xyz, 0.0);
     float t_max = cases[i].origin.w;
     Hit hit;
-    trace_closest(ray, 0.0, t_max, hit);
+    trace_closest(ray, 0.0, t_max, NONE, hit);
     Hit brute;
     brute.t = t_max;
     brute.prim = NONE;
     RayShear sh = make_shear(ray.dir);
     for (uint p = 0u; p < globals.num_triangles + globals.num_spheres; ++p)
-        intersect_prim(ray, sh, p, 0.0, brute);
-    bool occ = occluded(ray, 0.0, t_max);
+        intersect_prim(ray, sh, p, 0.0, NONE, brute);
+    bool occ = occluded(ray, 0.0, t_max, NONE);
     results[i] = TraverseResult(hit.prim, hit.t, brute.prim, brute.t, occ ? 1u : 0u, 0u, 0u, 0u);
 }
