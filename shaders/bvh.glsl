@@ -18,9 +18,13 @@ struct Hit {
 // Tests primitive `prim` and shortens hit.t when it is nearer. `from` is the primitive the ray
 // leaves (NONE for camera rays): a flat triangle cannot be met again by a ray leaving it, and a
 // ray leaving a sphere meets it again only at the far root, and only going inwards. Skipping
-// those roots makes leaving a surface exact whatever the rounding of the ray origin.
-bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, inout Hit hit) {
+// those roots makes leaving a surface exact whatever the rounding of the ray origin. `to` is
+// the light a shadow ray aims at (NONE otherwise): it cannot hide its own sampled point, and
+// far from the origin the rounded end of the ray may lie just past it.
+bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
+                    inout Hit hit) {
     float t;
+    if (prim == to) return false;
     if (!HAS_SPHERES || prim < globals.num_triangles) {
         if (prim == from) return false;
         Triangle tri = triangle_at(prim, ray.time);
@@ -46,7 +50,7 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, ino
 }
 
 // Nearest hit in (t_min, t_max); or, with any_hit, whether anything lies there at all.
-bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, out Hit hit) {
+bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint to, out Hit hit) {
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
@@ -68,7 +72,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, out Hi
             loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
             for (uint i = 0u; i < n.count; ++i) {
                 loop_iterations++;
-                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, from, hit) &&
+                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, from, to, hit) &&
                     any_hit)
                     return true;
             }
@@ -101,13 +105,13 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, out Hi
 
 // Nearest hit of a ray leaving primitive `from` (NONE: from the camera).
 bool trace_closest(Ray ray, float t_min, float t_max, uint from, out Hit hit) {
-    return traverse(ray, t_min, t_max, false, from, hit);
+    return traverse(ray, t_min, t_max, false, from, NONE, hit);
 }
 
-// Whether anything lies along the ray in (t_min, t_max), for a ray leaving `from`.
-bool occluded(Ray ray, float t_min, float t_max, uint from) {
+// Whether anything but `to` lies along the ray in (t_min, t_max), for a ray leaving `from`.
+bool occluded(Ray ray, float t_min, float t_max, uint from, uint to) {
     Hit hit;
-    return traverse(ray, t_min, t_max, true, from, hit);
+    return traverse(ray, t_min, t_max, true, from, to, hit);
 }
 
 #endif

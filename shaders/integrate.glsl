@@ -16,14 +16,15 @@ const uint ROULETTE_DEPTH = 3u;
 // Spawn point off a surface (Waechter & Binder, "A Fast and Robust Method for Avoiding
 // Self-Intersection", Ray Tracing Gems ch. 6): move p along n by a few float ULPs, which
 // scales with |p| and so holds near the origin and 10^5 units away alike. Their int_scale of
-// 256 ULPs covers a hit point rebuilt from the ray (o + t d); drt rebuilds it from the
-// primitive (barycentrics, or projected onto the sphere), good to a few ULPs (pbrt-v3 3.9.2),
-// so 16 suffice, and keep the lift to 0.016 units 10^4 units away (256 lifted shadow rays by
-// 0.25 there, over the occluders of a unit-sized scene).
+// 256 ULPs covers a hit point rebuilt from the ray (o + t d) and rays that may meet their own
+// surface again. drt rebuilds the point from the primitive (barycentrics, or projected onto
+// the sphere), good to a few ULPs (pbrt-v3 3.9.2), and never tests a ray against the surface
+// it leaves (bvh.glsl, `from`), so 4 ULPs do: 0.004 units 10^4 units away, where 256 lifted
+// shadow rays by 0.25, over the occluders of a unit-sized scene.
 vec3 offset_ray(vec3 p, vec3 n) {
     const float origin = 1.0 / 32.0;
     const float float_scale = 1.0 / 65536.0;
-    const float int_scale = 16.0;
+    const float int_scale = 4.0;
     ivec3 of_i = ivec3(int_scale * n);
     vec3 p_i = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -of_i.x : of_i.x)),
                     intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -of_i.y : of_i.y)),
@@ -45,11 +46,12 @@ float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
 // short of it. Aiming from the ray's real origin matters: the offset grows with |p| (far from
 // the origin it is a good fraction of a unit), and a ray from there that kept p's distance
 // would reach the light's own surface and call it an occluder. dist 1e30: a direction only.
-bool shadowed(vec3 origin, vec3 p, vec3 dir, float dist, float time, uint from) {
-    if (dist >= 1e30) return occluded(Ray(origin, dir, time), 0.0, 1e30, from);
-    vec3 to = (p + dir * dist) - origin;
+bool shadowed(vec3 origin, vec3 p, LightSample ls, float time, uint from) {
+    if (ls.dist >= 1e30) return occluded(Ray(origin, ls.dir, time), 0.0, 1e30, from, NONE);
+    vec3 to = (p + ls.dir * ls.dist) - origin;
     float d = length(to);
-    return d > 0.0 && occluded(Ray(origin, to / d, time), 0.0, d * (1.0 - 1e-4), from);
+    return d > 0.0 &&
+           occluded(Ray(origin, to / d, time), 0.0, d * (1.0 - 1e-4), from, ls.prim);
 }
 
 struct SurfaceHit {
@@ -103,7 +105,7 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
         float cos_s = dot(n, ls.dir);
         if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
             rays++;
-            if (!shadowed(origin, p, ls.dir, ls.dist, time, from)) {
+            if (!shadowed(origin, p, ls, time, from)) {
                 float bsdf_pdf = cos_s / PI;
                 float w = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf);
                 result += (albedo / PI) * ls.radiance * cos_s * w / (float(LIGHT_SAMPLES) * ls.pdf);
@@ -118,7 +120,7 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
             float cos_s = dot(n, ls.dir);
             if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
             rays++;
-            if (!shadowed(origin, p, ls.dir, ls.dist, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
+            if (!shadowed(origin, p, ls, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
         }
     }
     return result;

@@ -14,6 +14,7 @@ struct LightSample {
     float dist;     // to the sampled point (1e30 for directional lights)
     vec3 radiance;  // emitted radiance (area) or irradiance-at-unit-cosine (punctual)
     float pdf;      // solid-angle pdf including the pick; 0 marks a delta (punctual) light
+    uint prim;      // the emitting primitive (BVH primitive id), NONE for punctual lights
 };
 
 // Index of the light whose cdf interval holds u (binary search over AreaLight.cdf).
@@ -70,11 +71,13 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     ls.radiance = vec3(0.0);
     ls.dir = vec3(0.0, 0.0, 1.0);
     ls.dist = 0.0;
+    ls.prim = NONE;
     float u_pick = next_1d(s);
     vec2 u = next_2d(s);
     uint li = pick_light(u_pick);
     AreaLight light = lights[li];
     if (light.pick_probability <= 0.0) return ls;
+    ls.prim = light.kind == LIGHT_TRIANGLE ? light.prim : globals.num_triangles + light.prim;
     if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
         Triangle tri = triangle_at(light.prim, time);
         vec2 b = uniform_triangle(u);
@@ -129,12 +132,13 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
 // specification; E for directional lights).
 LightSample sample_punctual(uint i, vec3 p, float time) {
     PunctualLight l = punctual[i];
+    LightSample ls;
+    ls.prim = NONE;
     if (HAS_MOTION && l.motion != NONE) {
         Affine m = motion_at(l.motion, time);
         l.position = transform_point(m, l.position);
         l.direction = normalize(transform_vector(m, l.direction));
     }
-    LightSample ls;
     ls.pdf = 0.0;
     if (l.kind == PUNCTUAL_DIRECTIONAL) {
         ls.dir = -l.direction;

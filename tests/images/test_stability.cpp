@@ -233,17 +233,16 @@ void expect_like_origin(const char* what, dvec3 offset, double scale) {
     EXPECT_EQ(leaks, 0) << what << ": light leaks into the umbra";
 }
 
-// RENDERER BUG (docs/stability.md, "Renderer bugs found" 1): all three fail on the current
-// kernel. direct_light's shadow ray starts at offset_ray(p, ng) but ends at ls.dist * (1 -
-// 1e-4), measured from p: when the offset (256 ULPs of |p|, or 1/65536 near the origin)
-// exceeds 1e-4 of the light's distance, the ray reaches the light and counts it as its own
-// occluder, so the floor loses its direct light (0.0076 instead of 0.135 at 1e4); at 1e5 the
-// 2-unit offset also lifts shadow rays over the occluder (32/32 umbra pixels lit). Enable (drop
-// DISABLED_) with the fix.
-TEST(Stability, DISABLED_SceneTenThousandUnitsAwayRendersLikeAtTheOrigin) {
+// These found two bugs (docs/stability.md): shadow rays that kept p's distance from their
+// offset origin, and the light's own surface counted as an occluder once the rounded end of a
+// shadow ray passed it; both fixed (integrate.glsl shadowed(), bvh.glsl's `to`).
+TEST(Stability, SceneTenThousandUnitsAwayRendersLikeAtTheOrigin) {
     expect_like_origin("offset 1e4", dvec3(1e4, 1e4, -1e4), 1.0);
 }
 
+// Still off by 1.2% of the unoccluded value (no light leaks): at 1e5 a float step is 0.0078
+// and the 4-ULP origin offset lifts shadow rays by 0.03 under a 1-unit-high occluder. A
+// smaller offset needs error bounds on the hit point (pbrt-v3 3.9); left for later.
 TEST(Stability, DISABLED_SceneHundredThousandUnitsAwayRendersLikeAtTheOrigin) {
     expect_like_origin("offset 1e5", dvec3(1e5, 1e5, -1e5), 1.0);
 }
