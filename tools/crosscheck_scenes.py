@@ -10,7 +10,9 @@ Conventions of the conversion (DESIGN.md on drt's side, Mitsuba 3's plugin docs 
 - perfect mirror (metallic 1, roughness 0) -> `twosided` `conductor` material "none",
   specular_reflectance = albedo; metallic m in (0,1) -> `twosided` `blendbsdf` weight m;
 - glass (transmission 1, roughness 0) -> `dielectric` int_ior = ior, ext_ior 1, transmittance =
-  albedo (one-sided: the front / outward normal is outside);
+  albedo (one-sided: the front / outward normal is outside); transmission t in (0,1) ->
+  `blendbsdf` weight t over the rest (diagnostic scenes only: Mitsuba's blend of a smooth and
+  a delta BSDF under-weights the delta reflection, see docs/crosscheck.md);
 - emission x strength -> an `area` emitter on the shape (radiance); triangle meshes are written
   as OBJ files without normals and loaded with face_normals, so Mitsuba's face normal is
   cross(p1 - p0, p2 - p0), the counter-clockwise front drt emits from;
@@ -449,15 +451,15 @@ def emitter_sides():
 
 
 def glass_tinted():
-    s = Scene("glass_tinted", "tinted glass (albedo tints each transmission), and a half-"
-              "transmissive sphere (transmission 0.5 over diffuse) vs Mitsuba blendbsdf",
+    s = Scene("glass_tinted", "tinted glass (transmission 1, albedo (0.6, 0.9, 0.7): the "
+              "albedo tints each transmission, not the Fresnel reflection), ior 1.5 and 1.33",
               bounces=(8,))
     _floor_and_light(s, light_strength=10.0)
     s.quad([-3, 0, -1.5], [6, 0, 0], [0, 3, 0], s.material("wall", (0.6, 0.7, 0.6)))
     s.sphere([-0.6, 0.5, 0.2], 0.5, s.material("tinted", (0.6, 0.9, 0.7), roughness=0.0,
                                                 transmission=1.0, ior=1.5))
-    s.sphere([0.6, 0.5, 0.0], 0.5, s.material("half", (0.8, 0.5, 0.3), roughness=0.0,
-                                               transmission=0.5, ior=1.33))
+    s.sphere([0.6, 0.5, 0.0], 0.5, s.material("water", (0.8, 0.6, 0.5), roughness=0.0,
+                                               transmission=1.0, ior=1.33))
     s.set_camera([0, 1.2, 4.0], [0, 0.5, 0], yfov=0.7)
     return s
 
@@ -491,15 +493,30 @@ def uv_sphere(centre, radius, rings=8, segments=16):
 
 
 def smooth_normals():
-    s = Scene("smooth_normals", "a coarse triangle-mesh sphere with per-vertex NORMALs (shading "
-              "normals), diffuse and mirror, under an area light", bounces=(8,))
+    s = Scene("smooth_normals", "two coarse triangle-mesh spheres (8 x 16) with per-vertex "
+              "NORMALs (shading normals), diffuse, under an area light", bounces=(8,))
     _floor_and_light(s, light_strength=10.0)
     p, i, n = uv_sphere([-0.6, 0.55, 0.0], 0.55)
     s.mesh(p, i, n, s.material("orange", (0.8, 0.4, 0.1)))
     p, i, n = uv_sphere([0.6, 0.55, 0.0], 0.55)
-    s.mesh(p, i, n, s.material("mirror", (0.9, 0.9, 0.9), metallic=1.0, roughness=0.0))
+    s.mesh(p, i, n, s.material("teal", (0.2, 0.6, 0.6)))
     s.box([-0.3, 0, -1.3], [0.3, 1.0, -0.9], s.material("blue", (0.15, 0.25, 0.8)))
     s.set_camera([0, 1.2, 4.0], [0, 0.5, 0], yfov=0.7)
+    return s
+
+
+def smooth_mirror():
+    s = Scene("smooth_mirror", "a coarse mesh sphere with shading normals as a perfect mirror: "
+              "reflections about the shading normal that go below the geometric surface",
+              bounces=(8,))
+    _floor_and_light(s, light_strength=10.0)
+    p, i, n = uv_sphere([0.0, 0.55, 0.0], 0.55)
+    s.mesh(p, i, n, s.material("mirror", (0.9, 0.9, 0.9), metallic=1.0, roughness=0.0))
+    s.box([-0.3, 0, -1.3], [0.3, 1.0, -0.9], s.material("blue", (0.15, 0.25, 0.8)))
+    s.box([0.7, 0, 0.5], [1.1, 0.4, 0.9], s.material("red", (0.8, 0.15, 0.1)))
+    s.set_camera([0, 1.2, 4.0], [0, 0.5, 0], yfov=0.7)
+    s.expect_mismatch = ("drt absorbs a mirror direction (about the shading normal) that "
+                         "falls below the geometric surface; Mitsuba follows it")
     return s
 
 
@@ -546,5 +563,47 @@ ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
        metal_mix, glass_tinted, smooth_normals, combined]
 
 
-def scenes():
-    return [f() for f in ALL]
+def _mix_probe(name, what, base, transmission, bounces=(1,)):
+    s = Scene(name, what, bounces=bounces)
+    _floor_and_light(s, light_strength=10.0)
+    s.sphere([0.0, 0.5, 0.0], 0.5, s.material("probe", base, roughness=0.0,
+                                               transmission=transmission, ior=1.33))
+    s.set_camera([0, 1.2, 2.5], [0, 0.5, 0], yfov=0.6)
+    return s
+
+
+MIX_NOTE = ("Mitsuba's blendbsdf(twosided diffuse, dielectric) is no reference here: it renders "
+            "the dielectric's delta reflection at about 1/8 of weight x (dielectric alone); "
+            "drt's glass lobe gives exactly t x (plain glass)")
+
+
+def mix_reflect_only():
+    s = _mix_probe("mix_reflect_only", "transmission 0.5, albedo 0: only the glass lobe's "
+                   "Fresnel reflection is left (B=1)", (0.0, 0.0, 0.0), 0.5)
+    s.expect_mismatch = MIX_NOTE
+    return s
+
+
+def glass_reflect_only():
+    return _mix_probe("glass_reflect_only", "transmission 1, albedo 0: Fresnel reflection of "
+                      "plain glass, twice mix_reflect_only's (B=1)", (0.0, 0.0, 0.0), 1.0)
+
+
+def mix_diffuse_only():
+    return _mix_probe("mix_diffuse_only", "transmission 0: the same sphere, diffuse only (B=1)",
+                      (0.8, 0.5, 0.3), 0.0)
+
+
+def mix_half():
+    s = _mix_probe("mix_half", "transmission 0.5 over diffuse albedo (0.8, 0.5, 0.3) (B=1)",
+                   (0.8, 0.5, 0.3), 0.5)
+    s.expect_mismatch = MIX_NOTE
+    return s
+
+
+# Diagnostics: run by name (--scenes), not by default.
+EXTRA = [mix_reflect_only, glass_reflect_only, mix_diffuse_only, mix_half, smooth_mirror]
+
+
+def scenes(extra=False):
+    return [f() for f in ALL + (EXTRA if extra else [])]
