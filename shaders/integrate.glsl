@@ -94,18 +94,21 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // Direct light at a diffuse vertex: LIGHT_SAMPLES area-light samples and every punctual light,
 // each with a shadow ray. n is the shading normal and ng the geometric normal, both facing the
 // viewer. With n light samples, MIS weighs the light strategy by n * pdf (Veach 9.2.4).
+// Directions are judged against the shading normal alone, as Mitsuba 3 does (no geometric
+// test); a shadow ray leaves from the side of the surface it goes to.
 vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
                   inout Sampler s, inout uint rays) {
     vec3 result = vec3(0.0);
-    vec3 origin = offset_ray(p, ng);
+    vec3 above = offset_ray(p, ng);
+    vec3 below = offset_ray(p, -ng);
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint k = 0u; HAS_AREA_LIGHTS && k < LIGHT_SAMPLES && globals.num_lights > 0u; ++k) {
         loop_iterations++;
         LightSample ls = sample_area_light(p, time, s);
         float cos_s = dot(n, ls.dir);
-        if (ls.pdf > 0.0 && cos_s > 0.0 && dot(ng, ls.dir) > 0.0) {
+        if (ls.pdf > 0.0 && cos_s > 0.0) {
             rays++;
-            if (!shadowed(origin, p, ls, time, from)) {
+            if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from)) {
                 float bsdf_pdf = cos_s / PI;
                 float w = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf);
                 result += (albedo / PI) * ls.radiance * cos_s * w / (float(LIGHT_SAMPLES) * ls.pdf);
@@ -118,9 +121,9 @@ vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
             loop_iterations++;
             LightSample ls = sample_punctual(i, p, time);
             float cos_s = dot(n, ls.dir);
-            if (cos_s <= 0.0 || dot(ng, ls.dir) <= 0.0 || max3(ls.radiance) <= 0.0) continue;
+            if (cos_s <= 0.0 || max3(ls.radiance) <= 0.0) continue;
             rays++;
-            if (!shadowed(origin, p, ls, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
+            if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
         }
     }
     return result;
@@ -164,16 +167,16 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         vec3 dir;
         vec3 weight;
         if (HAS_GLASS && lobe == LOBE_GLASS) {
-            if (!scatter_glass(m, ray.dir, ns, ng, front, s, dir, weight)) break;
+            if (!scatter_glass(m, ray.dir, ns, front, s, dir, weight)) break;
             specular = true;
         } else if (HAS_METAL && lobe == LOBE_METAL) {
-            if (!scatter_metal(m, ray.dir, ns, ng, s, dir, weight)) break;
+            if (!scatter_metal(m, ray.dir, ns, s, dir, weight)) break;
             specular = true;
         } else {
             L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, ray.time, hit.prim, s, rays);
             dir = cosine_hemisphere(ns, next_2d(s));
             float cos_o = dot(dir, ns);
-            if (cos_o <= 0.0 || dot(dir, ng) <= 0.0) break;
+            if (cos_o <= 0.0) break;
             weight = m.base_color.rgb;
             prev_pdf = cos_o / PI;
             specular = false;

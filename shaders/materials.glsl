@@ -2,7 +2,9 @@
 //  - diffuse: Lambertian, cosine-weighted sampling (pdf cos/pi, weight = albedo);
 //  - metal: mirror reflection about the shading normal made fuzzy by roughness, direction =
 //    normalize(R + roughness * random point in the unit ball) (Shirley, "Ray Tracing in One
-//    Weekend" 9.6; the course notes' fuzzy reflection); below the surface it is absorbed;
+//    Weekend" 9.6; the course notes' fuzzy reflection); below the surface it is absorbed,
+//    "the surface" being the shading normal's plane (as in Mitsuba 3, which has no geometric
+//    test: tools/crosscheck's smooth-shaded mirror matches it only so);
 //  - glass: exact dielectric Fresnel (pbrt-v3 8.2.1), reflection untinted, refraction tinted
 //    by the albedo and scaled by (eta_i/eta_t)^2 for radiance (pbrt-v3 8.2.3), total internal
 //    reflection, and the same roughness perturbation.
@@ -54,16 +56,15 @@ bool fuzz(vec3 r, float roughness, vec3 side, inout Sampler s, out vec3 dir) {
     return dot(dir, side) > 0.0;
 }
 
-// Metal: wo is the incoming ray direction, ns the shading normal facing it, ng the geometric
-// normal facing it.
-bool scatter_metal(Material m, vec3 wo, vec3 ns, vec3 ng, inout Sampler s, out vec3 dir,
+// Metal: wo is the incoming ray direction, ns the shading normal facing it.
+bool scatter_metal(Material m, vec3 wo, vec3 ns, inout Sampler s, out vec3 dir,
                    out vec3 weight) {
     weight = m.base_color.rgb;
-    return fuzz(reflect(wo, ns), m.roughness, ng, s, dir);
+    return fuzz(reflect(wo, ns), m.roughness, ns, s, dir);
 }
 
 // Glass: `entering` says the ray arrives from outside (the geometric normal's side).
-bool scatter_glass(Material m, vec3 wo, vec3 ns, vec3 ng, bool entering, inout Sampler s,
+bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, inout Sampler s,
                    out vec3 dir, out vec3 weight) {
     float n_i = entering ? 1.0 : m.ior;
     float n_t = entering ? m.ior : 1.0;
@@ -72,12 +73,12 @@ bool scatter_glass(Material m, vec3 wo, vec3 ns, vec3 ng, bool entering, inout S
     float f = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
     if (next_1d(s) < f) {
         weight = vec3(1.0);
-        return fuzz(reflect(wo, ns), m.roughness, ng, s, dir);
+        return fuzz(reflect(wo, ns), m.roughness, ns, s, dir);
     }
     float eta = n_i / n_t;
     vec3 t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
     weight = m.base_color.rgb * (eta * eta);
-    return fuzz(t, m.roughness, -ng, s, dir);
+    return fuzz(t, m.roughness, -ns, s, dir);
 }
 
 #endif
