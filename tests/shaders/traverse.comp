@@ -23,7 +23,7 @@ void main() {
     brute.prim = NONE;
     RayShear sh = make_shear(ray.dir);
     for (uint p = 0u; p < globals.num_triangles + globals.num_spheres; ++p)
-        intersect_prim(ray, sh, p, 0.0, NONE, brute);
-    bool occ = occluded(ray, 0.0, t_max, NONE);
+        intersect_prim(ray, sh, p, 0.0, NONE, NONE, brute);
+    bool occ = occluded(ray, 0.0, t_max, NONE, NONE);
     results[i] = TraverseResult(hit.prim, hit.t, brute.prim, brute.t, occ ? 1u : 0u, 0u, 0u, 0u);
 }
