@@ -8,9 +8,12 @@
 #include "viewer.h"
 #include "vk/context.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 namespace drt {
 
@@ -130,7 +133,18 @@ int run_info(const Options& o) {
     return 0;
 }
 
+// lavapipe runs LP_NUM_THREADS threads (one per core by default) and keeps only ~170% of two
+// cores busy with them; three threads a core measured ~20% faster on this 2-core machine
+// (1.45 against 1.85 Mrays/s primary on tools/bench's 128k scene). Set before any Vulkan
+// driver loads; a user's own LP_NUM_THREADS wins.
+static void default_lavapipe_threads() {
+    if (std::getenv("LP_NUM_THREADS")) return;
+    unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    setenv("LP_NUM_THREADS", std::to_string(std::min(3 * cores, 32u)).c_str(), 0);
+}
+
 int run_cli(int argc, char** argv) {
+    default_lavapipe_threads();
     try {
         Options o = parse_options(argc, argv);
         if (o.command == "help") {
