@@ -6,7 +6,9 @@
 #include "render.h"
 #include "shaders/harness.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <glm/gtc/constants.hpp>
 
 namespace drt::test {
@@ -82,6 +84,22 @@ inline double mean_red(const Image& im, uint32_t x0, uint32_t y0, uint32_t x1, u
     for (uint32_t y = y0; y < y1; ++y)
         for (uint32_t x = x0; x < x1; ++x) s += pixel(im, x, y).x;
     return s / double((x1 - x0) * (y1 - y0));
+}
+
+// Irradiance at p (normal n) from a Lambertian polygon of radiance L (Lambert 1760; Arvo,
+// "Analytic Methods for Simulated Light Transport", 1995, eq. 3.9):
+// E = L/2 |sum_i theta_i n . (R_i x R_i+1)/|R_i x R_i+1||, R_i unit vectors to the vertices.
+inline double polygon_irradiance(glm::dvec3 p, glm::dvec3 n, const std::vector<glm::dvec3>& v,
+                                 double L) {
+    double sum = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+        glm::dvec3 a = glm::normalize(v[i] - p), b = glm::normalize(v[(i + 1) % v.size()] - p);
+        glm::dvec3 c = glm::cross(a, b);
+        double len = glm::length(c);
+        if (len < 1e-15) continue;
+        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, c / len);
+    }
+    return 0.5 * L * std::abs(sum);
 }
 
 } // namespace drt::test

@@ -53,20 +53,6 @@ TEST(Sampling, RegularGridSeesTheCoverageItsGridPredicts) {
 
 // ---- Soft shadows ---------------------------------------------------------------------------
 
-// Irradiance at p (normal n) from a Lambertian polygon of radiance L (Lambert 1760; Arvo,
-// "Analytic Methods for Simulated Light Transport", 1995, eq. 3.9):
-// E = L/2 |sum_i theta_i n . (R_i x R_i+1)/|R_i x R_i+1||, R_i unit vectors to the vertices.
-double polygon_irradiance(dvec3 p, dvec3 n, const std::vector<dvec3>& v, double L) {
-    double sum = 0;
-    for (size_t i = 0; i < v.size(); ++i) {
-        dvec3 a = glm::normalize(v[i] - p), b = glm::normalize(v[(i + 1) % v.size()] - p);
-        dvec3 c = glm::cross(a, b);
-        double len = glm::length(c);
-        if (len < 1e-15) continue;
-        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, c / len);
-    }
-    return 0.5 * L * std::abs(sum);
-}
 
 // A floor (albedo 0.5) lit by a 1 x 1 square light (radiance 5) at height 2, centred above the
 // origin, seen from a camera at height 0.5 looking down over [-0.8, 0.8]^2 (16 x 16 pixels).

@@ -416,19 +416,6 @@ TEST(Stability, ExtremeLensAndShutterValuesStayFinite) {
 
 // ---- Sample counts 1 and 2^20, long accumulation --------------------------------------------
 
-// Irradiance from a Lambertian polygon of radiance L (Lambert; Arvo 1995 eq. 3.9), as in
-// test_effects.
-double polygon_irradiance(dvec3 p, dvec3 n, const std::vector<dvec3>& v, double L) {
-    double sum = 0;
-    for (size_t i = 0; i < v.size(); ++i) {
-        dvec3 a = glm::normalize(v[i] - p), b = glm::normalize(v[(i + 1) % v.size()] - p);
-        dvec3 c = glm::cross(a, b);
-        double len = glm::length(c);
-        if (len < 1e-15) continue;
-        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, c / len);
-    }
-    return 0.5 * L * std::abs(sum);
-}
 
 TEST(Stability, OneAndTwoToTheTwentySamplesPerPixel) {
     // One pixel looking straight down (fov 0.002 rad: a 1 mm footprint at 0.5) at a floor of
