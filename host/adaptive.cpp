@@ -87,8 +87,7 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     pipeline_ = std::make_unique<vk::ComputePipeline>(
         ctx, std::span<const uint32_t>(adaptive_spv, sizeof(adaptive_spv) / sizeof(uint32_t)),
         bindings, static_cast<uint32_t>(sizeof(gpu::AdaptiveParams)),
-        std::vector<uint32_t>{features, gpu::SAMPLER_RANDOM, light_samples,
-                              ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
+        render_specialization(ctx, features, gpu::SAMPLER_RANDOM, light_samples));
     for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i)
         pipeline_->bind_buffer(i, render_[i]);
     pipeline_->bind_buffer(gpu::ADAPTIVE_BINDING_COLOR, color_);

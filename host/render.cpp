@@ -219,6 +219,16 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     return g;
 }
 
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
+                                            uint32_t sampler, uint32_t light_samples) {
+    std::vector<uint32_t> spec(4);
+    spec[gpu::SPEC_FEATURES] = features;
+    spec[gpu::SPEC_SAMPLER] = sampler;
+    spec[gpu::SPEC_LIGHT_SAMPLES] = light_samples;
+    spec[gpu::SPEC_LOOP_BUDGETED] = ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    return spec;
+}
+
 std::vector<VkDescriptorType> render_bindings() {
     std::vector<VkDescriptorType> b(gpu::BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
@@ -270,9 +280,7 @@ Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlob
         pipeline_ = std::make_unique<vk::ComputePipeline>(
             ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
             render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
-            std::vector<uint32_t>{
-                features, sampler, light_samples,
-                ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
+            render_specialization(ctx, features, sampler, light_samples));
     for (uint32_t i = 0; pipeline_ && i < gpu::BINDING_COUNT; ++i)
         pipeline_->bind_buffer(i, buffers_[i]);
     if (ctx.timestamp_period_ns() > 0.0) {

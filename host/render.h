@@ -119,6 +119,12 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 };
 
+// The specialization constants of the render kernels, by layout.h's SPEC_* ids: the scene's
+// feature bits, the sampler, the light samples per hit, and whether lavapipe's loop budget
+// applies (CPU devices).
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
+                                            uint32_t sampler, uint32_t light_samples);
+
 // The descriptor types of the render kernel's set, by binding (shaders/bindings.glsl).
 std::vector<VkDescriptorType> render_bindings();
 // Uploads a flattened scene into buffers indexed by binding (accumulation sized for the image).
