@@ -13,25 +13,34 @@
 // Paths roulette from this many scattering events on (pbrt and Mitsuba use 3-5).
 const uint ROULETTE_DEPTH = 3u;
 
-// Spawn point off a surface (Waechter & Binder, "A Fast and Robust Method for Avoiding
-// Self-Intersection", Ray Tracing Gems ch. 6): move p along n by a few float ULPs, which
-// scales with |p| and so holds near the origin and 10^5 units away alike. Their int_scale of
-// 256 ULPs covers a hit point rebuilt from the ray (o + t d) and rays that may meet their own
-// surface again. drt rebuilds the point from the primitive (barycentrics, or projected onto
-// the sphere), good to a few ULPs (pbrt-v3 3.9.2), and never tests a ray against the surface
-// it leaves (bvh.glsl, `from`), so 4 ULPs do: 0.004 units 10^4 units away, where 256 lifted
-// shadow rays by 0.25, over the occluders of a unit-sized scene.
-vec3 offset_ray(vec3 p, vec3 n) {
-    const float origin = 1.0 / 32.0;
-    const float float_scale = 1.0 / 65536.0;
-    const float int_scale = 4.0;
-    ivec3 of_i = ivec3(int_scale * n);
-    vec3 p_i = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -of_i.x : of_i.x)),
-                    intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -of_i.y : of_i.y)),
-                    intBitsToFloat(floatBitsToInt(p.z) + (p.z < 0.0 ? -of_i.z : of_i.z)));
-    return vec3(abs(p.x) < origin ? p.x + float_scale * n.x : p_i.x,
-                abs(p.y) < origin ? p.y + float_scale * n.y : p_i.y,
-                abs(p.z) < origin ? p.z + float_scale * n.z : p_i.z);
+// Spawn point off a surface (pbrt-v4 6.8.6, "Robust Spawned Ray Origins"): surface_at()
+// bounds the rounding error of the hit point per axis (p_err); the origin moves along the
+// geometric normal by that bound's extent along n, then each moved axis one float further, so
+// the true surface is certainly behind the new origin. The bound scales with |p| (one float
+// step 10^5 units away is 0.0078), so this holds near the origin and far away alike while
+// staying one or two float steps: a fixed count of ULPs along n (Waechter & Binder, Ray
+// Tracing Gems ch. 6) either vanishes on tilted normals (ivec3(k n) truncates) or, at the
+// 4 ULPs that avoid that, lifts shadow rays by 0.03 units at 10^5, over the penumbrae of a
+// unit-sized scene. A ray is never tested against the primitive it leaves (bvh.glsl, `from`);
+// the offset keeps it from the neighbours it shares an edge with.
+// Higham's gamma_n = n u / (1 - n u) with u = 2^-24, float's unit roundoff (pbrt-v4 6.8.1).
+const float GAMMA_1 = 5.9604648e-08;
+const float GAMMA_3 = 1.7881396e-07;
+const float GAMMA_5 = 2.9802326e-07;
+
+float next_float_away(float x, float dir) {
+    if (dir == 0.0) return x;
+    // The smallest normal float either side: devices may flush denormals to zero.
+    if (x == 0.0) return dir > 0.0 ? 1.17549435e-38 : -1.17549435e-38;
+    int step = (x > 0.0) == (dir > 0.0) ? 1 : -1;
+    return intBitsToFloat(floatBitsToInt(x) + step);
+}
+
+vec3 offset_ray(vec3 p, vec3 p_err, vec3 n) {
+    vec3 offset = dot(abs(n), p_err) * n;
+    vec3 o = p + offset;
+    return vec3(next_float_away(o.x, offset.x), next_float_away(o.y, offset.y),
+                next_float_away(o.z, offset.z));
 }
 
 float power_heuristic(float a, float b) {
@@ -56,6 +65,7 @@ bool shadowed(vec3 origin, vec3 p, LightSample ls, float time, uint from) {
 
 struct SurfaceHit {
     vec3 p;        // position, recomputed from the primitive for precision
+    vec3 p_err;    // bound on p's rounding error per axis (offset_ray)
     vec3 ng;       // unit geometric normal (triangle: counter-clockwise front; sphere: outward)
     vec3 ns;       // unit shading normal (same side as ng)
     uint material;
@@ -67,8 +77,14 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
     if (!HAS_SPHERES || hit.prim < globals.num_triangles) {
         Triangle tri = triangle_at(hit.prim, ray.time);
         float b0 = 1.0 - hit.bary.x - hit.bary.y;
-        sh.p = b0 * tri.p0 + hit.bary.x * tri.p1 + hit.bary.y * tri.p2;
-        sh.ng = normalize(cross(tri.p1 - tri.p0, tri.p2 - tri.p0));
+        // From p0 along the edges rather than b0 p0 + b1 p1 + b2 p2: far from the origin
+        // the edges are short next to |p|, so the point is off by about one rounding of p
+        // (Higham's gamma_n = n u / (1 - n u), u = 2^-24: the edges, products and sums).
+        vec3 e1 = tri.p1 - tri.p0, e2 = tri.p2 - tri.p0;
+        vec3 along = hit.bary.x * e1 + hit.bary.y * e2;
+        sh.p = tri.p0 + along;
+        sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_3 * (abs(hit.bary.x * e1) + abs(hit.bary.y * e2));
+        sh.ng = normalize(cross(e1, e2));
         sh.ns = sh.ng;
         if (HAS_SHADING_NORMALS) {
             TriangleNormals tn = normals[hit.prim];
@@ -84,6 +100,8 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         vec3 p = ray.origin + hit.t * ray.dir;
         sh.ng = s.radius > 0.0 ? normalize(p - s.center) : -ray.dir;
         sh.p = s.center + s.radius * sh.ng;
+        // The center, plus the radius along a normalised direction (a few roundings of r).
+        sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_5 * (abs(s.center) + s.radius);
         sh.ns = sh.ng;
         sh.material = s.material;
         sh.light = s.light;
@@ -96,11 +114,11 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // viewer. With n light samples, MIS weighs the light strategy by n * pdf (Veach 9.2.4).
 // Directions are judged against the shading normal alone, as Mitsuba 3 does (no geometric
 // test); a shadow ray leaves from the side of the surface it goes to.
-vec3 direct_light(vec3 p, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
+vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
                   inout Sampler s, inout uint rays) {
     vec3 result = vec3(0.0);
-    vec3 above = offset_ray(p, ng);
-    vec3 below = offset_ray(p, -ng);
+    vec3 above = offset_ray(p, p_err, ng);
+    vec3 below = offset_ray(p, p_err, -ng);
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint k = 0u; HAS_AREA_LIGHTS && k < LIGHT_SAMPLES && globals.num_lights > 0u; ++k) {
         loop_iterations++;
@@ -173,7 +191,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             if (!scatter_metal(m, ray.dir, ns, s, dir, weight)) break;
             specular = true;
         } else {
-            L += beta * direct_light(sh.p, ns, ng, m.base_color.rgb, ray.time, hit.prim, s, rays);
+            L += beta * direct_light(sh.p, sh.p_err, ns, ng, m.base_color.rgb, ray.time, hit.prim, s, rays);
             dir = cosine_hemisphere(ns, next_2d(s));
             float cos_o = dot(dir, ns);
             if (cos_o <= 0.0) break;
@@ -191,7 +209,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         prev_p = sh.p;
         from = hit.prim;
         // Leave on the side the new direction goes: transmission crosses the surface.
-        ray.origin = offset_ray(sh.p, dot(dir, ng) > 0.0 ? ng : -ng);
+        ray.origin = offset_ray(sh.p, sh.p_err, dot(dir, ng) > 0.0 ? ng : -ng);
         ray.dir = dir;
     }
     return L;

@@ -4,6 +4,7 @@
 // degenerate input, long accumulation (Kahan), determinism and BVH-independence. Each expected
 // value says where it comes from; docs/stability.md lists them with the measured values.
 #include "images/helpers.h"
+#include "meshes.h"
 #include "scene/gltf.h"
 
 #include <algorithm>
@@ -240,15 +241,58 @@ TEST(Stability, SceneTenThousandUnitsAwayRendersLikeAtTheOrigin) {
     expect_like_origin("offset 1e4", dvec3(1e4, 1e4, -1e4), 1.0);
 }
 
-// Still off by 1.2% of the unoccluded value (no light leaks): at 1e5 a float step is 0.0078
-// and the 4-ULP origin offset lifts shadow rays by 0.03 under a 1-unit-high occluder. A
-// smaller offset needs error bounds on the hit point (pbrt-v3 3.9); left for later.
-TEST(Stability, DISABLED_SceneHundredThousandUnitsAwayRendersLikeAtTheOrigin) {
+// This one needed ray origins offset by the hit point's error bound (integrate.glsl
+// offset_ray): the 4 ULPs used before lifted shadow rays by 0.03 units here, 1.2% off.
+TEST(Stability, SceneHundredThousandUnitsAwayRendersLikeAtTheOrigin) {
     expect_like_origin("offset 1e5", dvec3(1e5, 1e5, -1e5), 1.0);
 }
 
 TEST(Stability, MillimetreScaleSceneRendersLikeAtMetreScale) {
     expect_like_origin("scale 1e-3", dvec3(0), 1e-3);
+}
+
+// A faceted convex mesh in a white furnace, and the same mesh seen from inside, at the origin,
+// far from it and at millimetre scale. Where the offsets fall short of the hit point's rounding,
+// a ray leaving one facet meets a neighbour (acne), or starts on the far side of the surface
+// and escapes through it (a leak). Both are exact (without offsets, 1e5 gives 135 and 168):
+//  - outside: a diffuse convex surface under background 1 returns exactly its albedo a on
+//    every sample (the bounce escapes; pbrt's furnace), so with one bounce any ray meeting
+//    the mesh again makes a sample 0 and its pixel falls below a;
+//  - inside, with no emitter: every path stays in the closed mesh, so every pixel is exactly
+//    0 and any path that slipped out to the background shows.
+void expect_no_acne_no_leaks(const char* what, dvec3 offset, double scale) {
+    Scene s;
+    s.materials = {diffuse(vec3(0.5f))};
+    s.triangles = icosphere(3, offset, scale, /*flat=*/true); // 1280 facets
+    s.background = vec3(1.0f);
+    auto at = [&](dvec3 p) { return vec3(offset + scale * p); };
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 16;
+    rs.max_bounces = 1;
+    s.camera = camera_at(at(dvec3(0, 0, 4)), 0.35f); // the sphere fills the frame
+    Image outside = render(s, rs);
+    int below = 0;
+    for (uint32_t y = 0; y < 16; ++y)
+        for (uint32_t x = 0; x < 16; ++x) below += pixel(outside, x, y).x < 0.5f - 1e-5f;
+    EXPECT_NEAR(pixel(outside, 8, 8).x, 0.5f, 1e-5f) << what;
+    EXPECT_EQ(below, 0) << what << ": pixels darkened by rays meeting the mesh again";
+    rs.max_bounces = 6;
+    s.camera = camera_at(at(dvec3(0.1, -0.2, 0.3)), 1.2f);
+    Image inside = render(s, rs);
+    int lit = 0;
+    for (uint32_t y = 0; y < 16; ++y)
+        for (uint32_t x = 0; x < 16; ++x) lit += pixel(inside, x, y).x != 0.0f;
+    EXPECT_EQ(lit, 0) << what << ": light leaked into the closed mesh";
+    std::printf("[ offsets ] %s icosphere: %d pixels with acne outside, %d leaking inside\n",
+                what, below, lit);
+}
+
+TEST(Stability, FacetedMeshHasNoAcneAndNoLeaksNearAndFarFromTheOrigin) {
+    expect_no_acne_no_leaks("origin", dvec3(0), 1.0);
+    expect_no_acne_no_leaks("offset 1e4", dvec3(1e4, -1e4, 1e4), 1.0);
+    expect_no_acne_no_leaks("offset 1e5", dvec3(-1e5, 1e5, 1e5), 1.0);
+    expect_no_acne_no_leaks("scale 1e-3", dvec3(0), 1e-3);
 }
 
 // ---- Fireflies ------------------------------------------------------------------------------

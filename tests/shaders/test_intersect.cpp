@@ -3,6 +3,7 @@
 // watertightness of the triangle test (a closed mesh is never missed from inside; rays aimed
 // exactly at shared edges and vertices never slip through).
 #include "harness.h"
+#include "meshes.h"
 #include "test_layout.h"
 
 #include "intersect_spv.h"
@@ -10,7 +11,6 @@
 
 #include <cmath>
 #include <glm/gtc/constants.hpp>
-#include <map>
 #include <random>
 
 namespace drt::test {
@@ -167,45 +167,10 @@ TEST(ShaderIntersect, SpheresMatchDoublePrecision) {
     EXPECT_EQ(inside + far + grazing, 3 * n / 4);
 }
 
-// An icosphere: 20 * 4^levels triangles, counter-clockwise outward, shared vertices exact.
-Scene icosphere(int levels) {
-    const double g = (1 + std::sqrt(5.0)) / 2;
-    std::vector<dvec3> v = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0},
-                            {0, -1, g}, {0, 1, g},  {0, -1, -g}, {0, 1, -g},
-                            {g, 0, -1}, {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
-    std::vector<glm::ivec3> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (auto& p : v) p = glm::normalize(p);
-    for (int l = 0; l < levels; ++l) {
-        std::vector<glm::ivec3> next;
-        std::map<std::pair<int, int>, int> mid;
-        auto midpoint = [&](int a, int b) {
-            auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back(glm::normalize(v[a] + v[b]));
-            return mid[key] = int(v.size()) - 1;
-        };
-        for (auto t : f) {
-            int a = midpoint(t.x, t.y), b = midpoint(t.y, t.z), c = midpoint(t.z, t.x);
-            next.insert(next.end(), {{t.x, a, c}, {t.y, b, a}, {t.z, c, b}, {a, b, c}});
-        }
-        f = next;
-    }
-    Scene s;
-    s.materials.push_back(Material{});
-    for (auto t : f) {
-        Triangle tri;
-        for (int k = 0; k < 3; ++k) tri.p[k] = tri.n[k] = glm::vec3(v[t[k]]);
-        s.triangles.push_back(tri);
-    }
-    return s;
-}
-
 TEST(ShaderIntersect, ClosedMeshIsNeverMissedFromInside) {
-    Scene mesh = icosphere(3); // 1280 triangles
+    Scene mesh;
+    mesh.materials.push_back(Material{});
+    mesh.triangles = icosphere(3); // 1280 triangles
     FlatScene flat = flatten(mesh);
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
