@@ -18,8 +18,9 @@ namespace {
 constexpr int kMaxBins = 64;
 // Upper bound on options.max_leaf, and so on any leaf (see build_bvh in bvh.h): the GPU tests a
 // leaf's primitives one after another, so a huge max_leaf would trade a few nodes for long
-// serial loops; the fixed cap is also a bound that callers and tests can rely on.
-constexpr int kMaxLeafLimit = 64;
+// serial loops; the fixed cap is also a bound that callers and tests can rely on, and traversal
+// packs a leaf's count into 5 bits (layout.h, BVH_MAX_LEAF).
+constexpr int kMaxLeafLimit = int(gpu::BVH_MAX_LEAF);
 // Wald's k1 = bins * (1 - eps) / extent: the eps keeps the largest centroid inside the last bin
 // despite rounding (the bin index is clamped as well, so this only has to be small).
 constexpr float kBinEpsilon = 1e-5f;

@@ -61,8 +61,8 @@ struct Bvh {
 //    left_first 0, and an empty prim_index; depth 1, sah_cost 0. Formally that is an inner node,
 //    so traversal must test the root box before reading children: no ray enters an empty box.
 //  - Leaves: SAH (Wald 2007) makes a leaf only when count <= max_leaf and the leaf is no costlier
-//    than the best split; Median, when count <= max_leaf. max_leaf is clamped to [1, 64], so no
-//    leaf ever holds more than min(max(max_leaf, 1), 64) primitives. When no split plane exists
+//    than the best split; Median, when count <= max_leaf. max_leaf is clamped to [1, 31], so no
+//    leaf ever holds more than min(max(max_leaf, 1), 31) primitives. When no split plane exists
 //    (every centroid equal) a larger node is split in half by index range.
 //  - Depth never exceeds gpu::BVH_STACK_SIZE: SAH is used at a node of n primitives at depth d
 //    only while d + 1 + ceil(log2 n) <= BVH_STACK_SIZE, below that by object-median splits.

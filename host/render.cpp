@@ -232,14 +232,25 @@ std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t fea
 std::vector<VkDescriptorType> render_bindings() {
     std::vector<VkDescriptorType> b(gpu::BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    b[gpu::BINDING_NODES] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_TRIANGLES] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     return b;
 }
 
 template <typename T>
-static vk::Buffer storage(vk::Context& ctx, const std::vector<T>& data, const char* what) {
-    vk::Buffer b(ctx, data.size() * sizeof(T), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, what);
+static vk::Buffer storage(vk::Context& ctx, const std::vector<T>& data, const char* what,
+                          VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) {
+    vk::Buffer b(ctx, data.size() * sizeof(T), usage, what);
     b.upload(data.data(), data.size() * sizeof(T));
     return b;
+}
+
+// The records traversal reads most, as texel buffers of 16-byte texels (layout.h,
+// BINDING_NODES).
+template <typename T>
+static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+    static_assert(sizeof(T) % 16 == 0, "a texel buffer holds whole 16-byte texels");
+    return storage(ctx, data, what, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
@@ -248,9 +259,9 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_GLOBALS] = vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                          "globals");
     b[gpu::BINDING_GLOBALS].upload(&globals, sizeof(globals));
-    b[gpu::BINDING_NODES] = storage(ctx, flat.nodes, "BVH nodes");
+    b[gpu::BINDING_NODES] = texels(ctx, flat.nodes, "BVH nodes");
     b[gpu::BINDING_PRIM_INDEX] = storage(ctx, flat.prim_index, "BVH primitive index");
-    b[gpu::BINDING_TRIANGLES] = storage(ctx, flat.triangles, "triangles");
+    b[gpu::BINDING_TRIANGLES] = texels(ctx, flat.triangles, "triangles");
     b[gpu::BINDING_NORMALS] = storage(ctx, flat.normals, "normals");
     b[gpu::BINDING_SPHERES] = storage(ctx, flat.spheres, "spheres");
     b[gpu::BINDING_MATERIALS] = storage(ctx, flat.materials, "materials");

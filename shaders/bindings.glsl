@@ -21,9 +21,12 @@ const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
-layout(std430, binding = BINDING_NODES) readonly buffer Nodes { BvhNode nodes[]; };
+// The BVH and the triangles are texel buffers (16-byte texels, layout.h BINDING_NODES):
+// read through the texture path, which on lavapipe gathers all the lanes at once, where a
+// storage-buffer load with a varying index runs a scalar loop over them.
+layout(binding = BINDING_NODES) uniform usamplerBuffer node_texels;
 layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
-layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { Triangle triangles[]; };
+layout(binding = BINDING_TRIANGLES) uniform usamplerBuffer triangle_texels;
 layout(std430, binding = BINDING_NORMALS) readonly buffer Normals { TriangleNormals normals[]; };
 layout(std430, binding = BINDING_SPHERES) readonly buffer Spheres { Sphere spheres[]; };
 layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { Material materials[]; };
@@ -33,6 +36,21 @@ layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 layout(std430, binding = BINDING_MOTION_TRACKS) readonly buffer Tracks { MotionTrack tracks[]; };
 layout(std430, binding = BINDING_MOTION_KEYS) readonly buffer Keys { MotionKey motion_keys[]; };
+
+BvhNode node_at(uint i) {
+    uvec4 a = texelFetch(node_texels, int(2u * i));
+    uvec4 b = texelFetch(node_texels, int(2u * i + 1u));
+    return BvhNode(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w);
+}
+
+// The triangle as stored (static: world space; moving: its node's space, see motion.glsl).
+Triangle stored_triangle(uint i) {
+    uvec4 a = texelFetch(triangle_texels, int(3u * i));
+    uvec4 b = texelFetch(triangle_texels, int(3u * i + 1u));
+    uvec4 c = texelFetch(triangle_texels, int(3u * i + 2u));
+    return Triangle(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w,
+                    uintBitsToFloat(c.xyz), c.w);
+}
 
 // Loop iterations this invocation has run, counted by every loop of the kernels: lavapipe
 // ends all loops of an invocation after 65535 in total, so the render kernel stops in time

@@ -49,6 +49,10 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uin
     return false;
 }
 
+// A node as traversal carries it: left_first and count packed in one uint (layout.h,
+// NODE_REF_*), known from its parent's fetch, so visiting a node costs no fetch of its own.
+uint node_ref(BvhNode n) { return (n.left_first << NODE_REF_COUNT_BITS) | n.count; }
+
 // Nearest hit in (t_min, t_max); or, with any_hit, whether anything lies there at all.
 bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint to, out Hit hit) {
     hit.t = t_max;
@@ -59,46 +63,50 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     if (globals.num_triangles + globals.num_spheres == 0u) return false;
     RayShear sh = make_shear(ray.dir);
     vec3 inv_dir = safe_inverse(ray.dir);
-    if (intersect_box(ray.origin, inv_dir, nodes[0].lo, nodes[0].hi, t_max) == 1e30) return false;
+    BvhNode root = node_at(0u);
+    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, t_max) == 1e30) return false;
 
     uint stack[BVH_STACK_SIZE];
     uint sp = 0u;
-    uint node = 0u;
+    uint ref = node_ref(root);
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (true) {
         loop_iterations++;
-        BvhNode n = nodes[node];
-        if (n.count > 0u) {
+        uint first = ref >> NODE_REF_COUNT_BITS;
+        uint count = ref & NODE_REF_COUNT_MASK;
+        if (count > 0u) {
             loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-            for (uint i = 0u; i < n.count; ++i) {
+            for (uint i = 0u; i < count; ++i) {
                 loop_iterations++;
-                if (intersect_prim(ray, sh, prim_index[n.left_first + i], t_min, from, to, hit) &&
+                if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
                     any_hit)
                     return true;
             }
             if (sp == 0u) break;
-            node = stack[--sp];
+            ref = stack[--sp];
             continue;
         }
-        uint c0 = n.left_first;
-        uint c1 = c0 + 1u;
-        float d0 = intersect_box(ray.origin, inv_dir, nodes[c0].lo, nodes[c0].hi, hit.t);
-        float d1 = intersect_box(ray.origin, inv_dir, nodes[c1].lo, nodes[c1].hi, hit.t);
+        BvhNode n0 = node_at(first);
+        BvhNode n1 = node_at(first + 1u);
+        float d0 = intersect_box(ray.origin, inv_dir, n0.lo, n0.hi, hit.t);
+        float d1 = intersect_box(ray.origin, inv_dir, n1.lo, n1.hi, hit.t);
+        uint r0 = node_ref(n0);
+        uint r1 = node_ref(n1);
         if (d0 > d1) {
             float td = d0;
             d0 = d1;
             d1 = td;
-            uint tc = c0;
-            c0 = c1;
-            c1 = tc;
+            uint tr = r0;
+            r0 = r1;
+            r1 = tr;
         }
         if (d0 == 1e30) {
             if (sp == 0u) break;
-            node = stack[--sp];
+            ref = stack[--sp];
             continue;
         }
-        node = c0;
-        if (d1 != 1e30) stack[sp++] = c1;
+        ref = r0;
+        if (d1 != 1e30) stack[sp++] = r1;
     }
     return hit.prim != NONE;
 }

@@ -53,7 +53,7 @@ vec3 transform_normal(Affine m, vec3 n) {
 }
 
 Triangle triangle_at(uint prim, float time) {
-    Triangle tri = triangles[prim];
+    Triangle tri = stored_triangle(prim);
     if (HAS_MOTION && tri.motion != NONE) {
         Affine m = motion_at(tri.motion, time);
         tri.p0 = transform_point(m, tri.p0);

@@ -17,7 +17,7 @@ static uint32_t find_memory(const Context& ctx, uint32_t type_bits, VkMemoryProp
 }
 
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-               Memory kind)
+               Memory kind, VkFormat texel_format)
     : ctx_(&ctx), size_(size < 16 ? 16 : (size + 15) / 16 * 16) {
     bool storage = usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (storage && size_ > ctx.properties.limits.maxStorageBufferRange)
@@ -25,6 +25,15 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
                     std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
                     std::to_string(ctx.properties.limits.maxStorageBufferRange >> 20) +
                     " MiB per storage buffer (a smaller scene or image fits)");
+    bool texels = usage & VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    const VkDeviceSize texel_size = texel_format == VK_FORMAT_R32_UINT ? 4 : 16;
+    const VkDeviceSize texel_limit =
+        VkDeviceSize(ctx.properties.limits.maxTexelBufferElements) * texel_size;
+    if (texels && size_ > texel_limit)
+        throw Error("too large for the device: the " + what + " buffer needs " +
+                    std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
+                    std::to_string(texel_limit >> 20) +
+                    " MiB per texel buffer (a smaller scene fits)");
     VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bci.size = size_;
     bci.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -55,12 +64,21 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
     check(r, "vkAllocateMemory");
     check(vkBindBufferMemory(ctx.device, buffer_, memory_, 0), "vkBindBufferMemory");
     if (mappable) check(vkMapMemory(ctx.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+    if (texels) {
+        VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+        vi.buffer = buffer_;
+        vi.format = texel_format;
+        vi.range = VK_WHOLE_SIZE;
+        check(vkCreateBufferView(ctx.device, &vi, nullptr, &view_), "vkCreateBufferView");
+    }
 }
 
 Buffer::~Buffer() { release(); }
 
 void Buffer::release() {
     if (!ctx_) return;
+    if (view_) vkDestroyBufferView(ctx_->device, view_, nullptr);
+    view_ = VK_NULL_HANDLE;
     if (buffer_) vkDestroyBuffer(ctx_->device, buffer_, nullptr);
     if (memory_) vkFreeMemory(ctx_->device, memory_, nullptr);
     buffer_ = VK_NULL_HANDLE;
@@ -75,6 +93,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         release();
         ctx_ = std::exchange(o.ctx_, nullptr);
         buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
+        view_ = std::exchange(o.view_, VK_NULL_HANDLE);
         memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
         size_ = std::exchange(o.size_, 0);
         mapped_ = std::exchange(o.mapped_, nullptr);

@@ -1,6 +1,9 @@
-// buffer.h — storage and uniform buffers. Memory is device-local; when that memory is also
-// host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly, otherwise
-// uploads and downloads go through a staging buffer.
+// buffer.h — storage, uniform and uniform texel buffers. Memory is device-local; when that
+// memory is also host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly,
+// otherwise uploads and downloads go through a staging buffer. A buffer made with
+// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT also has a view over all of it in `texel_format`
+// (uint texels, so any record's bits come through intact; floats by uintBitsToFloat), which a
+// shader reads with texelFetch from a GLSL usamplerBuffer.
 #pragma once
 
 #include "vk/context.h"
@@ -21,7 +24,8 @@ public:
     // `what` names the buffer in errors ("triangles", ...). A zero size is rounded up to 16 so
     // every binding is valid even when the scene has none of that primitive.
     Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-           Memory memory = Memory::Device);
+           Memory memory = Memory::Device,
+           VkFormat texel_format = VK_FORMAT_R32G32B32A32_UINT);
     ~Buffer();
     Buffer(Buffer&& other) noexcept;
     Buffer& operator=(Buffer&& other) noexcept;
@@ -33,12 +37,14 @@ public:
     void fill_zero();
 
     VkBuffer handle() const { return buffer_; }
+    VkBufferView view() const { return view_; } // VK_NULL_HANDLE unless a texel buffer
     VkDeviceSize size() const { return size_; }
 
 private:
     void release();
     Context* ctx_ = nullptr;
     VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkBufferView view_ = VK_NULL_HANDLE;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
     VkDeviceSize size_ = 0;
     void* mapped_ = nullptr;

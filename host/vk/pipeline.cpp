@@ -1,6 +1,10 @@
 // pipeline.cpp — descriptor set layout, pipeline layout, shader module and compute pipeline.
 #include "vk/pipeline.h"
 
+#include "scene/scene.h"
+
+#include <string>
+
 namespace drt::vk {
 
 ComputePipeline::ComputePipeline(Context& ctx, std::span<const uint32_t> spirv,
@@ -75,7 +79,13 @@ void ComputePipeline::bind_buffer(uint32_t binding, const Buffer& buffer) {
     w.dstBinding = binding;
     w.descriptorCount = 1;
     w.descriptorType = bindings_.at(binding);
-    w.pBufferInfo = &info;
+    VkBufferView view = buffer.view();
+    if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+        if (!view) throw Error("binding " + std::to_string(binding) + " needs a texel buffer");
+        w.pTexelBufferView = &view;
+    } else {
+        w.pBufferInfo = &info;
+    }
     vkUpdateDescriptorSets(ctx_.device, 1, &w, 0, nullptr);
 }
 

@@ -13,7 +13,7 @@
 namespace drt {
 namespace {
 
-constexpr uint32_t kLeafLimit = 64; // the clamp on max_leaf documented next to build_bvh
+constexpr uint32_t kLeafLimit = 31; // the clamp on max_leaf documented next to build_bvh
 
 Aabb box_of(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
     Aabb box;
@@ -160,7 +160,7 @@ testing::AssertionResult valid_tree(const Bvh& bvh, const std::vector<Aabb>& pri
     return testing::AssertionSuccess();
 }
 
-// Builds with both methods and checks both trees; the leaf bound is max_leaf clamped to [1, 64].
+// Builds with both methods and checks both trees; the leaf bound is max_leaf clamped to [1, 31].
 void check_both(const std::vector<Aabb>& prims, BvhOptions options = {}) {
     uint32_t limit = static_cast<uint32_t>(std::clamp(options.max_leaf, 1, int(kLeafLimit)));
     for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median}) {
@@ -192,7 +192,7 @@ TEST(Bvh, OptionsAreRespected) {
         o.bins = bins;
         check_both(random_triangles(2000, 0.01f, 5), o);
     }
-    // Out-of-range knobs are clamped rather than trusted: no leaf above 64, no zero-size leaves.
+    // Out-of-range knobs are clamped rather than trusted: no leaf above 31, no zero-size leaves.
     BvhOptions o;
     o.max_leaf = 1000;
     o.bins = 1000;
@@ -240,7 +240,7 @@ TEST(Bvh, DegenerateInputs) {
     std::vector<Aabb> same_box(1000, Aabb{glm::vec3(0.5f), glm::vec3(2.0f)});
     check_both(same_box);
     BvhOptions big;
-    big.max_leaf = 1000; // the 64 cap must hold even here
+    big.max_leaf = 1000; // the 31 cap must hold even here
     check_both(same_box, big);
 
     // Point boxes, scattered and all on one line (a root of zero area).
