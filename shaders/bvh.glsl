@@ -66,47 +66,53 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     BvhNode root = node_at(0u);
     if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, t_max) == 1e30) return false;
 
+    // "While-while" (Aila & Laine 2009): descend through inner nodes until the ray stands at a
+    // leaf, then test the leaf. On SIMD hardware and on lavapipe, whose lanes run both sides of
+    // every branch, this keeps a subgroup's lanes testing leaves together instead of paying
+    // for a masked leaf loop at every step. ref 0 means nothing is left: node 0 is the root,
+    // never a child, so no other reference is 0.
     uint stack[BVH_STACK_SIZE];
     uint sp = 0u;
     uint ref = node_ref(root);
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-    while (true) {
+    while (ref != 0u) {
         loop_iterations++;
-        uint first = ref >> NODE_REF_COUNT_BITS;
-        uint count = ref & NODE_REF_COUNT_MASK;
-        if (count > 0u) {
-            loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-            for (uint i = 0u; i < count; ++i) {
-                loop_iterations++;
-                if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
-                    any_hit)
-                    return true;
+        loop_iterations++; // entering
+        while ((ref & NODE_REF_COUNT_MASK) == 0u && ref != 0u) {
+            loop_iterations++;
+            uint first = ref >> NODE_REF_COUNT_BITS;
+            BvhNode n0 = node_at(first);
+            BvhNode n1 = node_at(first + 1u);
+            float d0 = intersect_box(ray.origin, inv_dir, n0.lo, n0.hi, hit.t);
+            float d1 = intersect_box(ray.origin, inv_dir, n1.lo, n1.hi, hit.t);
+            uint r0 = node_ref(n0);
+            uint r1 = node_ref(n1);
+            if (d0 > d1) {
+                float td = d0;
+                d0 = d1;
+                d1 = td;
+                uint tr = r0;
+                r0 = r1;
+                r1 = tr;
             }
-            if (sp == 0u) break;
-            ref = stack[--sp];
-            continue;
+            if (d0 == 1e30) {
+                ref = sp > 0u ? stack[sp - 1u] : 0u;
+                sp = sp > 0u ? sp - 1u : 0u;
+            } else {
+                ref = r0;
+                if (d1 != 1e30) stack[sp++] = r1;
+            }
         }
-        BvhNode n0 = node_at(first);
-        BvhNode n1 = node_at(first + 1u);
-        float d0 = intersect_box(ray.origin, inv_dir, n0.lo, n0.hi, hit.t);
-        float d1 = intersect_box(ray.origin, inv_dir, n1.lo, n1.hi, hit.t);
-        uint r0 = node_ref(n0);
-        uint r1 = node_ref(n1);
-        if (d0 > d1) {
-            float td = d0;
-            d0 = d1;
-            d1 = td;
-            uint tr = r0;
-            r0 = r1;
-            r1 = tr;
+        uint first = ref >> NODE_REF_COUNT_BITS;
+        uint count = ref & NODE_REF_COUNT_MASK; // 0 when done
+        loop_iterations++; // entering
+        for (uint i = 0u; i < count; ++i) {
+            loop_iterations++;
+            if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) && any_hit)
+                return true;
         }
-        if (d0 == 1e30) {
-            if (sp == 0u) break;
-            ref = stack[--sp];
-            continue;
-        }
-        ref = r0;
-        if (d1 != 1e30) stack[sp++] = r1;
+        ref = sp > 0u ? stack[sp - 1u] : 0u;
+        sp = sp > 0u ? sp - 1u : 0u;
     }
     return hit.prim != NONE;
 }
