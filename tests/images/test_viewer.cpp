@@ -281,12 +281,18 @@ class Session {
         size_t hash = s.rfind('#', at);
         return hash == std::string::npos ? 0 : std::atoi(s.c_str() + hash + 1);
     }
-    // Waits until an accumulation newer than `after` has finished; returns its number.
-    int wait_done(int after) {
+    // Waits until an accumulation newer than `after` has finished, and after the viewer's
+    // last line containing `marker` (when given): several keys sent at once may let a short
+    // accumulation finish between them. Returns its number.
+    int wait_done(int after, const std::string& marker = "") {
         auto t0 = Clock::now();
         while (Clock::now() - t0 < STEP_TIMEOUT) {
             int n = last_done();
-            if (n > after) return n;
+            std::string o = out();
+            size_t mark = marker.empty() ? 0 : o.rfind(marker);
+            bool after_marker = marker.empty() || (mark != std::string::npos &&
+                                                   o.rfind(" done:") > mark);
+            if (n > after && after_marker) return n;
             if (!running()) break;
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
@@ -352,11 +358,11 @@ TEST(Viewer, InteractiveSession) {
     // No bounces: only what emits is seen, a much darker image; back to 8: the same samples
     // again, the same image.
     s.keys("comma comma comma comma comma comma comma comma");
-    n = s.wait_done(n);
+    n = s.wait_done(n, "max bounces 0");
     EXPECT_NE(s.out().find("max bounces 0"), std::string::npos);
     EXPECT_LT(mean_rgb(s.grab()), 0.5 * mean_rgb(ref));
     s.keys("period period period period period period period period");
-    n = s.wait_done(n);
+    n = s.wait_done(n, "max bounces 8");
     EXPECT_LT(diff_rgb(s.grab(), ref).mean, MATCH_MEAN);
 
     // Another sampler: a different estimate of the same image.
