@@ -52,6 +52,14 @@ Triangle stored_triangle(uint i) {
                     uintBitsToFloat(c.xyz), c.w);
 }
 
+// Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers
+// and does not branch around code: both sides of every `if` run, masked, and a loop runs until
+// no lane is left in it. A loop tested at the top therefore runs its whole body once more when
+// the test fails for every lane, nested loops included, and a function called from two places
+// is paid for at both. So the kernels' big loops test at the bottom (`if (c) do {} while (c)`),
+// and the traversal has one call site per kind of ray where it can. On a GPU this changes
+// nothing. Measured on bench_100k: 3.5 -> 4.1 M primary rays/s (README, "Speed").
+
 // Loop iterations this invocation has run, counted by every loop of the kernels: lavapipe
 // ends all loops of an invocation after 65535 in total, so the render kernel stops in time
 // (layout.h, LOOP_BUDGET).

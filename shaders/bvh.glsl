@@ -69,16 +69,17 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     // "While-while" (Aila & Laine 2009): descend through inner nodes until the ray stands at a
     // leaf, then test the leaf. On SIMD hardware and on lavapipe, whose lanes run both sides of
     // every branch, this keeps a subgroup's lanes testing leaves together instead of paying
-    // for a masked leaf loop at every step. ref 0 means nothing is left: node 0 is the root,
-    // never a child, so no other reference is 0.
+    // for a masked leaf loop at every step. The loops test at the bottom (bindings.glsl,
+    // "Loops on lavapipe"). ref 0 means nothing is left: node 0 is the root, never a child, so
+    // no other reference is 0 (and the root's is not: a leaf root has count > 0, an inner
+    // root has children from node 1).
     uint stack[BVH_STACK_SIZE];
     uint sp = 0u;
     uint ref = node_ref(root);
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-    while (ref != 0u) {
+    do {
         loop_iterations++;
-        loop_iterations++; // entering
-        while ((ref & NODE_REF_COUNT_MASK) == 0u && ref != 0u) {
+        loop_iterations++; // the masked run when no lane is at an inner node
+        if ((ref & NODE_REF_COUNT_MASK) == 0u) do {
             loop_iterations++;
             uint first = ref >> NODE_REF_COUNT_BITS;
             BvhNode n0 = node_at(first);
@@ -102,18 +103,23 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 ref = r0;
                 if (d1 != 1e30) stack[sp++] = r1;
             }
-        }
+        } while ((ref & NODE_REF_COUNT_MASK) == 0u && ref != 0u);
         uint first = ref >> NODE_REF_COUNT_BITS;
-        uint count = ref & NODE_REF_COUNT_MASK; // 0 when done
-        loop_iterations++; // entering
-        for (uint i = 0u; i < count; ++i) {
-            loop_iterations++;
-            if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) && any_hit)
-                return true;
+        uint count = ref & NODE_REF_COUNT_MASK; // 0 when nothing is left
+        loop_iterations++; // the masked run when no lane is at a leaf
+        if (count > 0u) {
+            uint i = 0u;
+            do {
+                loop_iterations++;
+                if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
+                    any_hit)
+                    return true;
+                ++i;
+            } while (i < count);
         }
         ref = sp > 0u ? stack[sp - 1u] : 0u;
         sp = sp > 0u ? sp - 1u : 0u;
-    }
+    } while (ref != 0u);
     return hit.prim != NONE;
 }
 

@@ -56,11 +56,19 @@ float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
 // the origin it is a good fraction of a unit), and a ray from there that kept p's distance
 // would reach the light's own surface and call it an occluder. dist 1e30: a direction only.
 bool shadowed(vec3 origin, vec3 p, LightSample ls, float time, uint from) {
-    if (ls.dist >= 1e30) return occluded(Ray(origin, ls.dir, time), 0.0, 1e30, from, NONE);
-    vec3 to = (p + ls.dir * ls.dist) - origin;
-    float d = length(to);
-    return d > 0.0 &&
-           occluded(Ray(origin, to / d, time), 0.0, d * (1.0 - 1e-4), from, ls.prim);
+    // One call of the traversal for both cases: on lavapipe every call site runs its loops.
+    vec3 dir = ls.dir;
+    float t_max = 1e30;
+    uint to = NONE;
+    if (ls.dist < 1e30) {
+        vec3 v = (p + ls.dir * ls.dist) - origin;
+        float d = length(v);
+        if (!(d > 0.0)) return false;
+        dir = v / d;
+        t_max = d * (1.0 - 1e-4);
+        to = ls.prim;
+    }
+    return occluded(Ray(origin, dir, time), 0.0, t_max, from, to);
 }
 
 struct SurfaceHit {
@@ -119,30 +127,33 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, float time, 
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-    for (uint k = 0u; HAS_AREA_LIGHTS && k < LIGHT_SAMPLES && globals.num_lights > 0u; ++k) {
-        loop_iterations++;
-        LightSample ls = sample_area_light(p, time, s);
-        float cos_s = dot(n, ls.dir);
-        if (ls.pdf > 0.0 && cos_s > 0.0) {
-            rays++;
-            if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from)) {
-                float bsdf_pdf = cos_s / PI;
-                float w = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf);
-                result += (albedo / PI) * ls.radiance * cos_s * w / (float(LIGHT_SAMPLES) * ls.pdf);
-            }
-        }
-    }
-    if (HAS_PUNCTUAL_LIGHTS) {
-        loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-        for (uint i = 0u; i < globals.num_punctual; ++i) {
+    // LIGHT_SAMPLES area-light samples, then every punctual light, through one loop with one
+    // shadow ray call site, tested at the bottom (bindings.glsl, "Loops on lavapipe").
+    uint area = HAS_AREA_LIGHTS && globals.num_lights > 0u ? LIGHT_SAMPLES : 0u;
+    uint count = area + (HAS_PUNCTUAL_LIGHTS ? globals.num_punctual : 0u);
+    loop_iterations++; // the masked run when no lane has a light to sample
+    if (count > 0u) {
+        uint k = 0u;
+        do {
             loop_iterations++;
-            LightSample ls = sample_punctual(i, p, time);
+            LightSample ls;
+            float weight = 1.0; // punctual: a delta light, no MIS
+            if (k < area) {
+                ls = sample_area_light(p, time, s);
+                float bsdf_pdf = max(dot(n, ls.dir), 0.0) / PI;
+                weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
+                         (float(LIGHT_SAMPLES) * ls.pdf);
+            } else {
+                ls = sample_punctual(k - area, p, time);
+            }
             float cos_s = dot(n, ls.dir);
-            if (cos_s <= 0.0 || max3(ls.radiance) <= 0.0) continue;
-            rays++;
-            if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from)) result += (albedo / PI) * ls.radiance * cos_s;
-        }
+            bool usable = k < area ? ls.pdf > 0.0 : max3(ls.radiance) > 0.0;
+            if (usable && cos_s > 0.0) {
+                rays++;
+                if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from))
+                    result += (albedo / PI) * ls.radiance * cos_s * weight;
+            }
+        } while (++k < count);
     }
     return result;
 }

@@ -48,37 +48,41 @@ void main() {
     // before that sum could pass LOOP_BUDGET; `costliest` is the largest such sum one sample
     // has cost so far.
     uint costliest = 0u;
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
-    for (uint index = first;; ++index) {
+    // Tested at the bottom (bindings.glsl, "Loops on lavapipe"): a loop tested at the top runs
+    // its whole body once more, masked, when the test fails, and this body is the renderer.
+    uint index = first;
+    bool go = LOOP_BUDGETED ? subgroupAny(index < last) : index < last;
+    loop_iterations++; // the masked run when no lane has a sample to add
+    if (go) do {
         loop_iterations++;
-        bool more = index < last;
-        if (LOOP_BUDGETED) {
-            if (!subgroupAny(more)) break;
-            if (subgroupAdd(loop_iterations) + 2u * costliest > LOOP_BUDGET) break;
-        } else if (!more) {
-            break;
-        }
         uint before = loop_iterations;
-        if (more) {
+        if (index < last) {
             Sampler s = make_sampler(pixel, index, globals.seed, globals.strata, globals.strata_x,
-                                 globals.strata_y);
-        vec2 film = vec2(px) + next_pixel_2d(s);
-        vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
-        float time = globals.shutter_open;
-        if (HAS_MOTION) time = mix(globals.shutter_open, globals.shutter_close, next_1d(s));
-        Ray ray = camera_ray(film, lens, time);
-        vec3 L = radiance(ray, s, rays);
-        // A NaN or infinite sample would poison the pixel for good; it marks a bug, and is
-        // dropped (counted as black) rather than kept.
-        if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
-        precise vec3 y = L - carry;
-        precise vec3 t = sum + y;
-        carry = (t - sum) - y;
-        sum = t;
-        done++;
+                                     globals.strata_y);
+            vec2 film = vec2(px) + next_pixel_2d(s);
+            vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
+            float time = globals.shutter_open;
+            if (HAS_MOTION) time = mix(globals.shutter_open, globals.shutter_close, next_1d(s));
+            Ray ray = camera_ray(film, lens, time);
+            vec3 L = radiance(ray, s, rays);
+            // A NaN or infinite sample would poison the pixel for good; it marks a bug, and is
+            // dropped (counted as black) rather than kept.
+            if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
+            precise vec3 y = L - carry;
+            precise vec3 t = sum + y;
+            carry = (t - sum) - y;
+            sum = t;
+            done++;
         }
-        if (LOOP_BUDGETED) costliest = max(costliest, subgroupAdd(loop_iterations - before));
-    }
+        ++index;
+        if (LOOP_BUDGETED) {
+            costliest = max(costliest, subgroupAdd(loop_iterations - before));
+            go = subgroupAny(index < last) &&
+                 subgroupAdd(loop_iterations) + 2u * costliest <= LOOP_BUDGET;
+        } else {
+            go = index < last;
+        }
+    } while (go);
     if (done > 0u) accumulate(pixel, vec4(sum, float(done)));
     if (first + done < last) atomicAdd(stats[STAT_PIXELS_BEHIND], 1u);
     atomicAdd(stats[STAT_PRIMARY_RAYS], done);
