@@ -58,7 +58,7 @@ Triangle stored_triangle(uint i) {
 // the test fails for every lane, nested loops included, and a function called from two places
 // is paid for at both. So the kernels' big loops test at the bottom (`if (c) do {} while (c)`),
 // and the traversal has one call site per kind of ray where it can. On a GPU this changes
-// nothing. Measured on bench_100k: 3.5 -> 4.1 M primary rays/s (README, "Speed").
+// nothing. What it bought on bench_100k is in the README ("Speed").
 
 // Loop iterations this invocation has run, counted by every loop of the kernels: lavapipe
 // ends all loops of an invocation after 65535 in total, so the render kernel stops in time

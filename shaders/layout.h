@@ -22,10 +22,15 @@ using vec4 = glm::vec4;
 #endif
 
 // ---- Descriptor bindings (set 0) -------------------------------------------------------------
+// Storage buffers, except the uniform globals and two uniform texel buffers: BvhNode[] and
+// Triangle[] are read as 16-byte RGBA32UI texels (bindings.glsl node_at, stored_triangle), the
+// same bytes as the structs. lavapipe loads a storage buffer at a per-lane index with a scalar
+// loop over the lanes; a texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on
+// bench_100k, README "Speed").
 DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
-DRT_CONST uint BINDING_NODES = 1;      // BvhNode[]
+DRT_CONST uint BINDING_NODES = 1;      // BvhNode[], texel buffer
 DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[]: BVH leaf order -> primitive id
-DRT_CONST uint BINDING_TRIANGLES = 3;  // Triangle[]
+DRT_CONST uint BINDING_TRIANGLES = 3;  // Triangle[], texel buffer
 DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[]
 DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[]
 DRT_CONST uint BINDING_MATERIALS = 6;  // Material[]
