@@ -97,8 +97,8 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 r1 = tr;
             }
             if (d0 == 1e30) {
-                ref = sp > 0u ? stack[sp - 1u] : 0u;
-                sp = sp > 0u ? sp - 1u : 0u;
+                ref = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u; // pop (the read stays in bounds)
+                sp = max(sp, 1u) - 1u;
             } else {
                 ref = r0;
                 if (d1 != 1e30) stack[sp++] = r1;
@@ -117,8 +117,8 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 ++i;
             } while (i < count);
         }
-        ref = sp > 0u ? stack[sp - 1u] : 0u;
-        sp = sp > 0u ? sp - 1u : 0u;
+        ref = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u;
+        sp = max(sp, 1u) - 1u;
     } while (ref != 0u);
     return hit.prim != NONE;
 }
