@@ -100,6 +100,10 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
         }
     }
     f.bvh = build_bvh(bounds, bvh_options);
+    // Traversal packs a node's first child or primitive into 32 - NODE_REF_COUNT_BITS bits.
+    if (f.bvh.nodes.size() >= (size_t(1) << (32 - gpu::NODE_REF_COUNT_BITS)))
+        throw Error("too large: " + std::to_string(f.bvh.nodes.size()) +
+                    " BVH nodes, drt's traversal addresses 2^27");
     f.nodes = std::move(f.bvh.nodes);
     f.prim_index = std::move(f.bvh.prim_index);
 

@@ -65,4 +65,16 @@ Triangle stored_triangle(uint i) {
 // (layout.h, LOOP_BUDGET).
 uint loop_iterations = 0u;
 
+// The same masked runs also happen where no lane counts them: a loop in a branch that no lane
+// takes (a sphere test when every lane tests a triangle, the punctual side of the light loop
+// during an area sample, a shadow ray no lane shoots) still runs once. So the bodies some lane
+// is always in add, up front, an allowance for the loops they hold: one each, inlined copies
+// included, rounded up. They bound lavapipe's count from above (a subgroup whose only live
+// lane is at the image edge must not pass the limit either); overcounting only makes the
+// host dispatch again a little sooner.
+const uint MOTION_SEARCHES = HAS_MOTION ? 2u : 0u;  // motion_at in a triangle's and a sphere's test
+const uint MASKED_LOOPS_TRAVERSE = 3u + MOTION_SEARCHES; // traverse(): its 3 loops, a leaf's tests
+const uint MASKED_LOOPS_LIGHT_SAMPLE = 16u; // pick_light, motion, sampler loops, a shadow ray: 12
+const uint MASKED_LOOPS_BOUNCE = 40u; // one path vertex: two traversals, lobes, direct light: 31
+
 #endif

@@ -58,6 +58,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
+    loop_iterations += MASKED_LOOPS_TRAVERSE; // when every lane returns before the loops
     // The empty tree's root has an inverted box, which the slab test would take for an
     // infinite one: nothing to hit.
     if (globals.num_triangles + globals.num_spheres == 0u) return false;
@@ -79,6 +80,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     do {
         loop_iterations++;
         loop_iterations++; // the masked run when no lane is at an inner node
+        loop_iterations += MOTION_SEARCHES; // those of the leaf loop's masked run
         if ((ref & NODE_REF_COUNT_MASK) == 0u) do {
             loop_iterations++;
             uint first = ref >> NODE_REF_COUNT_BITS;
@@ -111,6 +113,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
             uint i = 0u;
             do {
                 loop_iterations++;
+                loop_iterations += MOTION_SEARCHES; // the primitive kind no lane tests
                 if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
                     any_hit)
                     return true;

@@ -26,7 +26,7 @@ const uint ROULETTE_DEPTH = 3u;
 // Higham's gamma_n = n u / (1 - n u) with u = 2^-24, float's unit roundoff (pbrt-v4 6.8.1).
 const float GAMMA_1 = 5.9604648e-08;
 const float GAMMA_3 = 1.7881396e-07;
-const float GAMMA_5 = 2.9802326e-07;
+const float GAMMA_7 = 4.1723269e-07;
 
 float next_float_away(float x, float dir) {
     if (dir == 0.0) return x;
@@ -88,9 +88,12 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         // From p0 along the edges rather than b0 p0 + b1 p1 + b2 p2: far from the origin
         // the edges are short next to |p|, so the point is off by about one rounding of p
         // (Higham's gamma_n = n u / (1 - n u), u = 2^-24: the edges, products and sums).
-        vec3 e1 = tri.p1 - tri.p0, e2 = tri.p2 - tri.p0;
-        vec3 along = hit.bary.x * e1 + hit.bary.y * e2;
-        sh.p = tri.p0 + along;
+        // `precise`: the bound below holds for this order of operations, not a reassociated one.
+        precise vec3 e1 = tri.p1 - tri.p0;
+        precise vec3 e2 = tri.p2 - tri.p0;
+        precise vec3 along = hit.bary.x * e1 + hit.bary.y * e2;
+        precise vec3 p = tri.p0 + along;
+        sh.p = p;
         sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_3 * (abs(hit.bary.x * e1) + abs(hit.bary.y * e2));
         sh.ng = normalize(cross(e1, e2));
         sh.ns = sh.ng;
@@ -108,8 +111,9 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         vec3 p = ray.origin + hit.t * ray.dir;
         sh.ng = s.radius > 0.0 ? normalize(p - s.center) : -ray.dir;
         sh.p = s.center + s.radius * sh.ng;
-        // The center, plus the radius along a normalised direction (a few roundings of r).
-        sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_5 * (abs(s.center) + s.radius);
+        // The center, plus the radius along a normalised direction (a few roundings of r, and
+        // normalize() may be off by a few ULPs on a device: gamma_7, with room).
+        sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_7 * (abs(s.center) + s.radius);
         sh.ns = sh.ng;
         sh.material = s.material;
         sh.light = s.light;
@@ -136,6 +140,7 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, float time, 
         uint k = 0u;
         do {
             loop_iterations++;
+            loop_iterations += MASKED_LOOPS_LIGHT_SAMPLE; // bindings.glsl
             LightSample ls;
             float weight = 1.0; // punctual: a delta light, no MIS
             if (k < area) {
@@ -169,6 +174,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint depth = 0u;; ++depth) {
         loop_iterations++;
+        loop_iterations += MASKED_LOOPS_BOUNCE; // bindings.glsl
         Hit hit;
         rays++;
         if (!trace_closest(ray, 0.0, 1e30, from, hit)) {
@@ -202,7 +208,8 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             if (!scatter_metal(m, ray.dir, ns, s, dir, weight)) break;
             specular = true;
         } else {
-            L += beta * direct_light(sh.p, sh.p_err, ns, ng, m.base_color.rgb, ray.time, hit.prim, s, rays);
+            L += beta * direct_light(sh.p, sh.p_err, ns, ng, m.base_color.rgb, ray.time, hit.prim,
+                                     s, rays);
             dir = cosine_hemisphere(ns, next_2d(s));
             float cos_o = dot(dir, ns);
             if (cos_o <= 0.0) break;

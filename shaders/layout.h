@@ -97,7 +97,8 @@ DRT_CONST uint LOOP_BUDGET = 60000;
 // Leaf: count > 0 primitives starting at prim_index[left_first].
 // Traversal packs a node's left_first and count into one uint (bvh.glsl node_ref): count takes
 // NODE_REF_COUNT_BITS (leaves hold at most BVH_MAX_LEAF primitives) and left_first the rest,
-// which bounds a tree to 2^27 nodes (the loader's limit of 2^26 triangles stays below).
+// which bounds a tree to 2^27 nodes (flatten() refuses more; the loader's limits on triangles
+// and spheres keep real scenes far below).
 DRT_CONST uint NODE_REF_COUNT_BITS = 5;
 DRT_CONST uint NODE_REF_COUNT_MASK = 31;
 DRT_CONST uint BVH_MAX_LEAF = 31;

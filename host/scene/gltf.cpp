@@ -28,9 +28,11 @@ namespace {
 using tinygltf::Model;
 using tinygltf::Value;
 
-// Size limits, checked before anything large is allocated. The renderer keeps every triangle in
-// one storage buffer of 48-byte records (shaders/layout.h), and 128 MiB is the smallest
-// maxStorageBufferRange a device may report, so a scene must fit that as well as 2^26 triangles.
+// Size limits, checked before anything large is allocated. The renderer keeps every triangle's
+// shading normals in one storage buffer of 48-byte records (its vertices in a texel buffer of
+// the same size, shaders/layout.h), and 128 MiB is the smallest maxStorageBufferRange a device
+// may report, so a scene must fit that as well as 2^26 triangles. The device's own limits are
+// checked again when the buffers are made (vk/buffer.cpp).
 constexpr uint64_t kMaxTriangles = 1ull << 26;
 constexpr uint64_t kMaxBufferBytes = 128ull << 20;
 constexpr uint64_t kGpuTriangleBytes = 48;

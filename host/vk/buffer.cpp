@@ -17,7 +17,7 @@ static uint32_t find_memory(const Context& ctx, uint32_t type_bits, VkMemoryProp
 }
 
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-               Memory kind, VkFormat texel_format)
+               Memory kind)
     : ctx_(&ctx), size_(size < 16 ? 16 : (size + 15) / 16 * 16) {
     bool storage = usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (storage && size_ > ctx.properties.limits.maxStorageBufferRange)
@@ -26,50 +26,56 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
                     std::to_string(ctx.properties.limits.maxStorageBufferRange >> 20) +
                     " MiB per storage buffer (a smaller scene or image fits)");
     bool texels = usage & VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    const VkDeviceSize texel_size = texel_format == VK_FORMAT_R32_UINT ? 4 : 16;
     const VkDeviceSize texel_limit =
-        VkDeviceSize(ctx.properties.limits.maxTexelBufferElements) * texel_size;
+        VkDeviceSize(ctx.properties.limits.maxTexelBufferElements) * 16; // 16-byte texels
     if (texels && size_ > texel_limit)
         throw Error("too large for the device: the " + what + " buffer needs " +
                     std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
                     std::to_string(texel_limit >> 20) +
                     " MiB per texel buffer (a smaller scene fits)");
-    VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    bci.size = size_;
-    bci.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    bci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    check(vkCreateBuffer(ctx.device, &bci, nullptr, &buffer_), "vkCreateBuffer");
-    VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(ctx.device, buffer_, &req);
-    const VkMemoryPropertyFlags local = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-    const VkMemoryPropertyFlags host =
-        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-    uint32_t type = find_memory(ctx, req.memoryTypeBits, local | host);
-    bool mappable = type != UINT32_MAX;
-    if (!mappable && kind == Memory::Device) type = find_memory(ctx, req.memoryTypeBits, local);
-    if (type == UINT32_MAX) {
-        type = find_memory(ctx, req.memoryTypeBits, host);
-        mappable = true;
-    }
-    if (type == UINT32_MAX) throw Error("no memory type for the " + what + " buffer");
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = type;
-    VkResult r = vkAllocateMemory(ctx.device, &mai, nullptr, &memory_);
-    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
+    // A failure part-way leaves no Vulkan object behind: the destructor of a constructor that
+    // throws never runs.
+    try {
+        VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+        bci.size = size_;
+        bci.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+        bci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+        check(vkCreateBuffer(ctx.device, &bci, nullptr, &buffer_), "vkCreateBuffer");
+        VkMemoryRequirements req;
+        vkGetBufferMemoryRequirements(ctx.device, buffer_, &req);
+        const VkMemoryPropertyFlags local = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+        const VkMemoryPropertyFlags host =
+            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        uint32_t type = find_memory(ctx, req.memoryTypeBits, local | host);
+        bool mappable = type != UINT32_MAX;
+        if (!mappable && kind == Memory::Device) type = find_memory(ctx, req.memoryTypeBits, local);
+        if (type == UINT32_MAX) {
+            type = find_memory(ctx, req.memoryTypeBits, host);
+            mappable = true;
+        }
+        if (type == UINT32_MAX) throw Error("no memory type for the " + what + " buffer");
+        VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        mai.allocationSize = req.size;
+        mai.memoryTypeIndex = type;
+        VkResult r = vkAllocateMemory(ctx.device, &mai, nullptr, &memory_);
+        if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
+            throw Error("too large for the device: cannot allocate " +
+                        std::to_string(req.size >> 20) + " MiB for the " + what + " buffer");
+        }
+        check(r, "vkAllocateMemory");
+        check(vkBindBufferMemory(ctx.device, buffer_, memory_, 0), "vkBindBufferMemory");
+        if (mappable)
+            check(vkMapMemory(ctx.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+        if (texels) {
+            VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+            vi.buffer = buffer_;
+            vi.format = TEXEL_FORMAT;
+            vi.range = VK_WHOLE_SIZE;
+            check(vkCreateBufferView(ctx.device, &vi, nullptr, &view_), "vkCreateBufferView");
+        }
+    } catch (...) {
         release();
-        throw Error("too large for the device: cannot allocate " +
-                    std::to_string(req.size >> 20) + " MiB for the " + what + " buffer");
-    }
-    check(r, "vkAllocateMemory");
-    check(vkBindBufferMemory(ctx.device, buffer_, memory_, 0), "vkBindBufferMemory");
-    if (mappable) check(vkMapMemory(ctx.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
-    if (texels) {
-        VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
-        vi.buffer = buffer_;
-        vi.format = texel_format;
-        vi.range = VK_WHOLE_SIZE;
-        check(vkCreateBufferView(ctx.device, &vi, nullptr, &view_), "vkCreateBufferView");
+        throw;
     }
 }
 

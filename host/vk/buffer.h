@@ -1,9 +1,9 @@
 // buffer.h — storage, uniform and uniform texel buffers. Memory is device-local; when that
 // memory is also host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly,
 // otherwise uploads and downloads go through a staging buffer. A buffer made with
-// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT also has a view over all of it in `texel_format`
-// (uint texels, so any record's bits come through intact; floats by uintBitsToFloat), which a
-// shader reads with texelFetch from a GLSL usamplerBuffer.
+// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT also has a view over all of it in TEXEL_FORMAT (four
+// uints a texel, so any 16-byte record's bits come through intact; floats by uintBitsToFloat),
+// which a shader reads with texelFetch from a GLSL usamplerBuffer.
 #pragma once
 
 #include "vk/context.h"
@@ -18,14 +18,15 @@ enum class Memory {
     Staging, // host-visible, for copies
 };
 
+constexpr VkFormat TEXEL_FORMAT = VK_FORMAT_R32G32B32A32_UINT;
+
 class Buffer {
 public:
     Buffer() = default;
     // `what` names the buffer in errors ("triangles", ...). A zero size is rounded up to 16 so
     // every binding is valid even when the scene has none of that primitive.
     Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-           Memory memory = Memory::Device,
-           VkFormat texel_format = VK_FORMAT_R32G32B32A32_UINT);
+           Memory memory = Memory::Device);
     ~Buffer();
     Buffer(Buffer&& other) noexcept;
     Buffer& operator=(Buffer&& other) noexcept;
