@@ -185,7 +185,11 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         Material m = materials[sh.material];
         bool front = dot(ray.dir, sh.ng) < 0.0;
         vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
-        vec3 ns = front ? sh.ns : -sh.ns;
+        vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside
+        // Diffuse and metal: the shading normal turned to face the incoming ray (DESIGN.md).
+        // It differs from ns only where the ray passes between the shading and the geometric
+        // tangent planes (grazing, near the silhouette of a smooth mesh).
+        vec3 nv = dot(sh.ns, ray.dir) < 0.0 ? sh.ns : -sh.ns;
 
         if (HAS_AREA_LIGHTS && sh.light != NONE &&
             (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
@@ -205,13 +209,13 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             if (!scatter_glass(m, ray.dir, ns, front, s, dir, weight)) break;
             specular = true;
         } else if (HAS_METAL && lobe == LOBE_METAL) {
-            if (!scatter_metal(m, ray.dir, ns, s, dir, weight)) break;
+            if (!scatter_metal(m, ray.dir, nv, s, dir, weight)) break;
             specular = true;
         } else {
-            L += beta * direct_light(sh.p, sh.p_err, ns, ng, m.base_color.rgb, ray.time, hit.prim,
+            L += beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, ray.time, hit.prim,
                                      s, rays);
-            dir = cosine_hemisphere(ns, next_2d(s));
-            float cos_o = dot(dir, ns);
+            dir = cosine_hemisphere(nv, next_2d(s));
+            float cos_o = dot(dir, nv);
             if (cos_o <= 0.0) break;
             weight = m.base_color.rgb;
             prev_pdf = cos_o / PI;
