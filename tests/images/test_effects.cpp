@@ -371,5 +371,47 @@ TEST(PunctualLights, SpotConeAndDirectionalFollowTheExtension) {
     EXPECT_NEAR(pixel(d, 16, 16).x, 0.6 / glm::pi<double>() * 3.0 * std::sqrt(0.5), 1e-5);
 }
 
+// ---- Shading normals ------------------------------------------------------------------------
+
+TEST(ShadingNormals, AreTurnedToFaceTheIncomingRay) {
+    // A floor (geometric normal +y) whose shading normals all lean towards +x,
+    // n = normalize(1, 0.25, 0), lit by a directional light straight down (irradiance E = 2) in
+    // black surroundings; albedo a = 0.5, one bounce. DESIGN.md: the shading normal is turned
+    // to face the incoming ray. Seen from +x, n faces the eye and the floor shows Lambert's
+    // a/pi E (n . up). Seen from -x at a grazing angle the eye is above the geometric surface
+    // but behind n, so the turned normal is -n, which faces away from the light: nothing
+    // reaches the eye (every BSDF direction leaves into the black). Turning n by the
+    // geometric side instead would light it exactly as seen from +x.
+    Scene s;
+    s.materials.push_back(diffuse(vec3(0.5f)));
+    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
+    const vec3 n = glm::normalize(vec3(1.0f, 0.25f, 0.0f));
+    for (Triangle& t : s.triangles) {
+        t.n[0] = t.n[1] = t.n[2] = n;
+        t.has_normals = true;
+    }
+    PunctualLight sun;
+    sun.kind = PunctualKind::Directional;
+    sun.direction = vec3(0, -1, 0);
+    sun.intensity = vec3(2.0f);
+    s.punctual_lights.push_back(sun);
+    RenderSettings rs;
+    rs.width = rs.height = 8;
+    rs.spp = 4;
+    rs.max_bounces = 1;
+    auto look = [&](vec3 eye) {
+        s.camera = camera_at(eye, 0.05f);
+        s.camera.forward = glm::normalize(-eye); // at the origin
+        s.camera.right = glm::normalize(glm::cross(s.camera.forward, vec3(0, 1, 0)));
+        s.camera.up = glm::cross(s.camera.right, s.camera.forward);
+        return render(s, rs);
+    };
+    Image facing = look(vec3(10, 1, 0)), behind = look(vec3(-10, 1, 0));
+    expect_finite(behind);
+    const double lambert = 0.5 / glm::pi<double>() * 2.0 * double(n.y);
+    EXPECT_NEAR(mean_red(facing, 0, 0, 8, 8), lambert, 1e-4);
+    EXPECT_EQ(mean_red(behind, 0, 0, 8, 8), 0.0);
+}
+
 } // namespace
 } // namespace drt::test
