@@ -84,16 +84,26 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     bindings.resize(gpu::ADAPTIVE_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     // The lattice rays' other dimensions come from the random sampler (keyed per point), so
     // SAMPLER is RANDOM here whatever the Renderer's is.
-    pipeline_ = std::make_unique<vk::ComputePipeline>(
-        ctx, std::span<const uint32_t>(adaptive_spv, sizeof(adaptive_spv) / sizeof(uint32_t)),
-        bindings, static_cast<uint32_t>(sizeof(gpu::AdaptiveParams)),
-        render_specialization(ctx, features, gpu::SAMPLER_RANDOM, light_samples));
-    for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i)
-        pipeline_->bind_buffer(i, render_[i]);
-    pipeline_->bind_buffer(gpu::ADAPTIVE_BINDING_COLOR, color_);
-    pipeline_->bind_buffer(gpu::ADAPTIVE_BINDING_STATE, state_);
-    pipeline_->bind_buffer(gpu::ADAPTIVE_BINDING_LIST, list_);
-    pipeline_->bind_buffer(gpu::ADAPTIVE_BINDING_SCRATCH, scratch_);
+    std::vector<uint32_t> spec =
+        render_specialization(ctx, features, gpu::SAMPLER_RANDOM, light_samples);
+    spec.resize(gpu::SPEC_ADAPTIVE_KERNEL + 1);
+    for (uint32_t mode = 0; mode < pipelines_.size(); ++mode) {
+        if (mode == gpu::ADAPTIVE_TRACE_LIST) continue; // the trace pipeline runs it
+        spec[gpu::SPEC_ADAPTIVE_KERNEL] = mode;
+        auto& p = pipelines_[mode];
+        p = std::make_unique<vk::ComputePipeline>(
+            ctx, std::span<const uint32_t>(adaptive_spv, sizeof(adaptive_spv) / sizeof(uint32_t)),
+            bindings, static_cast<uint32_t>(sizeof(gpu::AdaptiveParams)), spec);
+        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) p->bind_buffer(i, render_[i]);
+        p->bind_buffer(gpu::ADAPTIVE_BINDING_COLOR, color_);
+        p->bind_buffer(gpu::ADAPTIVE_BINDING_STATE, state_);
+        p->bind_buffer(gpu::ADAPTIVE_BINDING_LIST, list_);
+        p->bind_buffer(gpu::ADAPTIVE_BINDING_SCRATCH, scratch_);
+    }
+}
+
+vk::ComputePipeline& AdaptiveSampler::pipeline(uint32_t mode) {
+    return *pipelines_.at(mode == gpu::ADAPTIVE_TRACE_LIST ? gpu::ADAPTIVE_TRACE_COARSE : mode);
 }
 
 AdaptiveSampler::~AdaptiveSampler() = default;
@@ -120,7 +130,7 @@ void AdaptiveSampler::dispatch(VkCommandBuffer cmd, gpu::AdaptiveParams p, uint3
     for (uint32_t first = 0; first < count;) {
         p.first = first;
         uint32_t n = std::min(per, count - first);
-        pipeline_->dispatch(
+        pipeline(p.mode).dispatch(
             cmd, &p, (n + gpu::ADAPTIVE_WORKGROUP_SIZE - 1) / gpu::ADAPTIVE_WORKGROUP_SIZE, 1);
         first += n;
     }
@@ -190,7 +200,8 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
             } else {
                 p.first = 0;
                 p.count = UINT32_MAX; // the kernel reads the count from the list
-                pipeline_->dispatch_indirect(cmd, &p, list_, 4 * (4 + 4 * ((level - 1) & 1) + 1));
+                pipeline(p.mode).dispatch_indirect(cmd, &p, list_,
+                                                   4 * (4 + 4 * ((level - 1) & 1) + 1));
             }
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_ARGS;
@@ -199,7 +210,7 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
             p.mode = gpu::ADAPTIVE_TRACE_LIST;
             p.first = 0;
             p.count = UINT32_MAX;
-            pipeline_->dispatch_indirect(cmd, &p, list_, 4);
+            pipeline(p.mode).dispatch_indirect(cmd, &p, list_, 4);
         }
         // The pixel rows this band's cells reach: a shifted cell row r covers parts of pixel
         // rows r - 1 and r.

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -61,7 +62,10 @@ class AdaptiveSampler {
     uint32_t band_rows_ = 0;
     uint64_t band_points_ = 0;
     vk::Buffer color_, state_, list_, scratch_;
-    std::unique_ptr<vk::ComputePipeline> pipeline_;
+    // One pipeline per kernel mode (layout.h ADAPTIVE_*): both trace modes use the one at
+    // ADAPTIVE_TRACE_COARSE, so ADAPTIVE_TRACE_LIST's entry stays empty.
+    std::array<std::unique_ptr<vk::ComputePipeline>, 6> pipelines_;
+    vk::ComputePipeline& pipeline(uint32_t mode);
 };
 
 } // namespace drt

@@ -1,8 +1,9 @@
 // adaptive.comp — adaptive supersampling (course notes, "Adaptive supersampling"; Whitted 1980;
 // Shirley 10.11): rays at the corners of a lattice of pixel-sized cells, a cell whose corners
 // differ subdivided into four by its centre and edge midpoints down to 2^-depth of a pixel, and
-// each pixel the area-weighted mean of the cells over it. One kernel, five modes (layout.h
-// ADAPTIVE_*), dispatched level by level over horizontal bands by host/adaptive.cpp.
+// each pixel the area-weighted mean of the cells over it. One source, a pipeline per mode
+// (layout.h ADAPTIVE_*, SPEC_ADAPTIVE_KERNEL), dispatched level by level over horizontal bands
+// by host/adaptive.cpp.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 
@@ -10,6 +11,9 @@
 
 layout(local_size_x = ADAPTIVE_WORKGROUP_SIZE, local_size_y = 1, local_size_z = 1) in;
 layout(push_constant) uniform Push { AdaptiveParams params; };
+// The mode this pipeline runs; the trace pipeline (ADAPTIVE_TRACE_COARSE) runs both trace modes,
+// told apart by params.mode, with one call of the path tracer.
+layout(constant_id = SPEC_ADAPTIVE_KERNEL) const uint KERNEL = ADAPTIVE_TRACE_COARSE;
 
 // The band's lattice: colour and state of each point, band-local fine coordinates (i, j), point
 // index j * row_length() + i. Shared points (pixel corners, edge midpoints) are stored once, so
@@ -191,17 +195,24 @@ void accumulate(uint pixel, vec4 x) {
 void main() {
     uint id = params.first + gl_GlobalInvocationID.x;
     if (id >= params.count) return;
-    if (params.mode == ADAPTIVE_TRACE_COARSE) {
-        uint columns = params.cells_x + 1u;
-        uvec2 p = uvec2(id % columns, id / columns) * fine();
-        if (!traced(p)) trace(p); // the band's first row may be carried, already traced
-    } else if (params.mode == ADAPTIVE_DECIDE) {
+    if (KERNEL == ADAPTIVE_TRACE_COARSE) {
+        uvec2 p = uvec2(0u);
+        bool needed;
+        if (params.mode == ADAPTIVE_TRACE_COARSE) {
+            uint columns = params.cells_x + 1u;
+            p = uvec2(id % columns, id / columns) * fine();
+            needed = !traced(p); // the band's first row may be carried, already traced
+        } else { // ADAPTIVE_TRACE_LIST
+            needed = id < list[0]; // not the last workgroup's spare invocations
+            if (needed) {
+                uint i = list[ADAPTIVE_LIST_ITEMS + id];
+                p = uvec2(i % row_length(), i / row_length());
+            }
+        }
+        if (needed) trace(p);
+    } else if (KERNEL == ADAPTIVE_DECIDE) {
         decide(id);
-    } else if (params.mode == ADAPTIVE_TRACE_LIST) {
-        if (id >= list[0]) return; // the last workgroup's spare invocations
-        uint i = list[ADAPTIVE_LIST_ITEMS + id];
-        trace(uvec2(i % row_length(), i / row_length()));
-    } else if (params.mode == ADAPTIVE_ARGS) {
+    } else if (KERNEL == ADAPTIVE_ARGS) {
         list[1] = (list[0] + ADAPTIVE_WORKGROUP_SIZE - 1u) / ADAPTIVE_WORKGROUP_SIZE;
         list[2] = 1u;
         list[3] = 1u;
@@ -209,10 +220,10 @@ void main() {
         list[c + 1u] = (4u * list[c] + ADAPTIVE_WORKGROUP_SIZE - 1u) / ADAPTIVE_WORKGROUP_SIZE;
         list[c + 2u] = 1u;
         list[c + 3u] = 1u;
-    } else if (params.mode == ADAPTIVE_RESOLVE) {
+    } else if (KERNEL == ADAPTIVE_RESOLVE) {
         uint x = id % globals.width, y = params.pixel_row0 + id / globals.width;
         scratch[y * globals.width + x] += vec4(resolve(x, y), 0.0);
-    } else if (params.mode == ADAPTIVE_COMMIT) {
+    } else if (KERNEL == ADAPTIVE_COMMIT) {
         accumulate(id, vec4(scratch[id].rgb, 1.0));
         scratch[id] = vec4(0.0);
     }

@@ -59,6 +59,7 @@ DRT_CONST uint SPEC_FEATURES = 0;
 DRT_CONST uint SPEC_SAMPLER = 1;
 DRT_CONST uint SPEC_LIGHT_SAMPLES = 2; // area-light samples per diffuse hit; 0: BSDF sampling only
 DRT_CONST uint SPEC_LOOP_BUDGETED = 3; // 1 on lavapipe (CPU devices): see LOOP_BUDGET
+DRT_CONST uint SPEC_ADAPTIVE_KERNEL = 4; // adaptive.comp only: the ADAPTIVE_* mode it runs
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
 DRT_CONST uint SAMPLER_RANDOM = 0;
@@ -265,7 +266,10 @@ DRT_CONST uint ADAPTIVE_POINT_NONE = 0;    // not needed (yet)
 DRT_CONST uint ADAPTIVE_POINT_CLAIMED = 1; // needed, on the list, not traced yet
 DRT_CONST uint ADAPTIVE_POINT_DONE = 2;    // traced: its colour is valid
 
-// What one dispatch of the adaptive kernel does (AdaptiveParams.mode).
+// What one dispatch of the adaptive kernel does (AdaptiveParams.mode). Each mode is its own
+// pipeline, specialised by SPEC_ADAPTIVE_KERNEL, except that both trace modes share the trace
+// pipeline (specialised as ADAPTIVE_TRACE_COARSE): lavapipe runs every branch of a kernel,
+// masked, so one kernel for all modes paid for the path tracer in every dispatch.
 DRT_CONST uint ADAPTIVE_TRACE_COARSE = 0; // trace the band's pixel-corner points not yet traced
 DRT_CONST uint ADAPTIVE_DECIDE = 1; // cells of a level (level > 0: the children of the cells
                                     // subdivided at level - 1): subdivide? claim new points
