@@ -21,14 +21,14 @@ const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
-// The BVH and the triangles are texel buffers (16-byte texels, layout.h BINDING_NODES):
+// The BVH and the primitives are texel buffers (16-byte texels, layout.h BINDING_NODES):
 // read through the texture path, which on lavapipe gathers all the lanes at once, where a
 // storage-buffer load with a varying index runs a scalar loop over them.
 layout(binding = BINDING_NODES) uniform usamplerBuffer node_texels;
 layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
 layout(binding = BINDING_TRIANGLES) uniform usamplerBuffer triangle_texels;
 layout(std430, binding = BINDING_NORMALS) readonly buffer Normals { TriangleNormals normals[]; };
-layout(std430, binding = BINDING_SPHERES) readonly buffer Spheres { Sphere spheres[]; };
+layout(binding = BINDING_SPHERES) uniform usamplerBuffer sphere_texels;
 layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { Material materials[]; };
 layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { AreaLight lights[]; };
 layout(std430, binding = BINDING_PUNCTUAL) readonly buffer Punctual { PunctualLight punctual[]; };
@@ -50,6 +50,14 @@ Triangle stored_triangle(uint i) {
     uvec4 c = texelFetch(triangle_texels, int(3u * i + 2u));
     return Triangle(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w,
                     uintBitsToFloat(c.xyz), c.w);
+}
+
+// The sphere as stored (static: world space; moving: its node's space, see motion.glsl).
+Sphere stored_sphere(uint i) {
+    uvec4 a = texelFetch(sphere_texels, int(2u * i));
+    uvec4 b = texelFetch(sphere_texels, int(2u * i + 1u));
+    vec4 c = uintBitsToFloat(a);
+    return Sphere(c.xyz, c.w, b.x, b.y, b.z, b.w);
 }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers

@@ -64,7 +64,7 @@ Triangle triangle_at(uint prim, float time) {
 }
 
 Sphere sphere_at(uint index, float time) {
-    Sphere s = spheres[index];
+    Sphere s = stored_sphere(index);
     if (HAS_MOTION && s.motion != NONE) {
         Affine m = motion_at(s.motion, time);
         s.center = transform_point(m, s.center);
