@@ -239,6 +239,9 @@ std::vector<VkDescriptorType> render_bindings() {
     b[gpu::BINDING_NODES] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     b[gpu::BINDING_TRIANGLES] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     b[gpu::BINDING_SPHERES] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_NORMALS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_MATERIALS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_LIGHTS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     return b;
 }
 
@@ -267,10 +270,10 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_NODES] = texels(ctx, flat.nodes, "BVH nodes");
     b[gpu::BINDING_PRIM_INDEX] = storage(ctx, flat.prim_index, "BVH primitive index");
     b[gpu::BINDING_TRIANGLES] = texels(ctx, flat.triangles, "triangles");
-    b[gpu::BINDING_NORMALS] = storage(ctx, flat.normals, "normals");
+    b[gpu::BINDING_NORMALS] = texels(ctx, flat.normals, "normals");
     b[gpu::BINDING_SPHERES] = texels(ctx, flat.spheres, "spheres");
-    b[gpu::BINDING_MATERIALS] = storage(ctx, flat.materials, "materials");
-    b[gpu::BINDING_LIGHTS] = storage(ctx, flat.lights, "lights");
+    b[gpu::BINDING_MATERIALS] = texels(ctx, flat.materials, "materials");
+    b[gpu::BINDING_LIGHTS] = texels(ctx, flat.lights, "lights");
     b[gpu::BINDING_PUNCTUAL] = storage(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = storage(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = storage(ctx, flat.keys, "motion keys");

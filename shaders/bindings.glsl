@@ -27,10 +27,10 @@ layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals
 layout(binding = BINDING_NODES) uniform usamplerBuffer node_texels;
 layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
 layout(binding = BINDING_TRIANGLES) uniform usamplerBuffer triangle_texels;
-layout(std430, binding = BINDING_NORMALS) readonly buffer Normals { TriangleNormals normals[]; };
+layout(binding = BINDING_NORMALS) uniform usamplerBuffer normal_texels;
 layout(binding = BINDING_SPHERES) uniform usamplerBuffer sphere_texels;
-layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { Material materials[]; };
-layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { AreaLight lights[]; };
+layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
+layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
 layout(std430, binding = BINDING_PUNCTUAL) readonly buffer Punctual { PunctualLight punctual[]; };
 layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
@@ -58,6 +58,25 @@ Sphere stored_sphere(uint i) {
     uvec4 b = texelFetch(sphere_texels, int(2u * i + 1u));
     vec4 c = uintBitsToFloat(a);
     return Sphere(c.xyz, c.w, b.x, b.y, b.z, b.w);
+}
+
+TriangleNormals normals_at(uint i) {
+    return TriangleNormals(uintBitsToFloat(texelFetch(normal_texels, int(3u * i))),
+                           uintBitsToFloat(texelFetch(normal_texels, int(3u * i + 1u))),
+                           uintBitsToFloat(texelFetch(normal_texels, int(3u * i + 2u))));
+}
+
+Material material_at(uint i) {
+    vec4 base = uintBitsToFloat(texelFetch(material_texels, int(4u * i)));
+    vec4 emission = uintBitsToFloat(texelFetch(material_texels, int(4u * i + 1u)));
+    vec4 c = uintBitsToFloat(texelFetch(material_texels, int(4u * i + 2u)));
+    uvec4 d = texelFetch(material_texels, int(4u * i + 3u));
+    return Material(base, emission, c.x, c.y, c.z, c.w, d.x, d.y, d.z, d.w);
+}
+
+AreaLight light_at(uint i) {
+    uvec4 a = texelFetch(light_texels, int(i));
+    return AreaLight(a.x, a.y, uintBitsToFloat(a.z), uintBitsToFloat(a.w));
 }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers

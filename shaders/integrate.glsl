@@ -98,7 +98,7 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         sh.ng = normalize(cross(e1, e2));
         sh.ns = sh.ng;
         if (HAS_SHADING_NORMALS) {
-            TriangleNormals tn = normals[hit.prim];
+            TriangleNormals tn = normals_at(hit.prim);
             vec3 n = b0 * tn.n0.xyz + hit.bary.x * tn.n1.xyz + hit.bary.y * tn.n2.xyz;
             if (HAS_MOTION && tri.motion != NONE) n = transform_normal(motion_at(tri.motion, ray.time), n);
             if (dot(n, n) > 0.0) sh.ns = normalize(n);
@@ -182,7 +182,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
             break;
         }
         SurfaceHit sh = surface_at(ray, hit);
-        Material m = materials[sh.material];
+        Material m = material_at(sh.material);
         bool front = dot(ray.dir, sh.ng) < 0.0;
         vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
         vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside

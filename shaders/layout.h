@@ -22,19 +22,21 @@ using vec4 = glm::vec4;
 #endif
 
 // ---- Descriptor bindings (set 0) -------------------------------------------------------------
-// Storage buffers, except the uniform globals and three uniform texel buffers: BvhNode[],
-// Triangle[] and Sphere[] are read as 16-byte RGBA32UI texels (bindings.glsl node_at,
-// stored_triangle, stored_sphere), the same bytes as the structs. lavapipe loads a storage buffer at a per-lane index with a scalar
+// The uniform globals; uniform texel buffers for the read-only scene data traversal and shading
+// fetch at varying indices (BvhNode[], Triangle[], TriangleNormals[], Sphere[], Material[],
+// AreaLight[]), read as 16-byte RGBA32UI texels by bindings.glsl's node_at, stored_triangle,
+// normals_at, stored_sphere, material_at and light_at, the same bytes as the structs; storage
+// buffers for the rest. lavapipe loads a storage buffer at a per-lane index with a scalar
 // loop over the lanes; a texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on
 // bench_100k, README "Speed").
 DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
 DRT_CONST uint BINDING_NODES = 1;      // BvhNode[], texel buffer
 DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[]: BVH leaf order -> primitive id
 DRT_CONST uint BINDING_TRIANGLES = 3;  // Triangle[], texel buffer
-DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[]
+DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[], texel buffer
 DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[], texel buffer
-DRT_CONST uint BINDING_MATERIALS = 6;  // Material[]
-DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[] (emitters sampled by next-event estimation)
+DRT_CONST uint BINDING_MATERIALS = 6;  // Material[], texel buffer
+DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[], texel buffer (emitters sampled by NEE)
 DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[]
 DRT_CONST uint BINDING_ACCUM = 9;      // vec4[2 * pixels]: (sum rgb, count), (Kahan compensation)
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)

@@ -25,7 +25,7 @@ uint pick_light(float u) {
     while (lo < hi) {
         loop_iterations++;
         uint mid = (lo + hi) / 2u;
-        if (u < lights[mid].cdf) hi = mid;
+        if (u < light_at(mid).cdf) hi = mid;
         else lo = mid + 1u;
     }
     return lo;
@@ -59,7 +59,7 @@ float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
 
 // pdf that next-event estimation would have chosen point q of primitive `prim` from p.
 float area_light_pdf(uint light, uint prim, vec3 p, vec3 q, float time) {
-    float pick = lights[light].pick_probability;
+    float pick = light_at(light).pick_probability;
     if (!HAS_SPHERES || prim < globals.num_triangles)
         return pick * triangle_pdf(triangle_at(prim, time), p, q);
     return pick * sphere_pdf(sphere_at(prim - globals.num_triangles, time), p, q);
@@ -75,7 +75,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     float u_pick = next_1d(s);
     vec2 u = next_2d(s);
     uint li = pick_light(u_pick);
-    AreaLight light = lights[li];
+    AreaLight light = light_at(li);
     if (light.pick_probability <= 0.0) return ls;
     ls.prim = light.kind == LIGHT_TRIANGLE ? light.prim : globals.num_triangles + light.prim;
     if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
@@ -88,7 +88,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
         if (d <= 0.0) return ls;
         ls.dir = w / d;
         ls.dist = d;
-        Material m = materials[tri.material];
+        Material m = material_at(tri.material);
         // A triangle emits from its counter-clockwise front unless double-sided.
         bool front = dot(c, ls.dir) < 0.0;
         if (!front && (m.flags & MATERIAL_DOUBLE_SIDED) == 0u) return ls;
@@ -96,7 +96,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
         ls.pdf = light.pick_probability * triangle_pdf(tri, p, q);
     } else {
         Sphere sp = sphere_at(light.prim, time);
-        Material m = materials[sp.material];
+        Material m = material_at(sp.material);
         vec3 pc = sp.center - p;
         float dc2 = dot(pc, pc);
         float r2 = sp.radius * sp.radius;
