@@ -242,6 +242,9 @@ std::vector<VkDescriptorType> render_bindings() {
     b[gpu::BINDING_NORMALS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     b[gpu::BINDING_MATERIALS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     b[gpu::BINDING_LIGHTS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_PUNCTUAL] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_MOTION_TRACKS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    b[gpu::BINDING_MOTION_KEYS] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     return b;
 }
 
@@ -274,9 +277,9 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_SPHERES] = texels(ctx, flat.spheres, "spheres");
     b[gpu::BINDING_MATERIALS] = texels(ctx, flat.materials, "materials");
     b[gpu::BINDING_LIGHTS] = texels(ctx, flat.lights, "lights");
-    b[gpu::BINDING_PUNCTUAL] = storage(ctx, flat.punctual, "punctual lights");
-    b[gpu::BINDING_MOTION_TRACKS] = storage(ctx, flat.tracks, "motion tracks");
-    b[gpu::BINDING_MOTION_KEYS] = storage(ctx, flat.keys, "motion keys");
+    b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
+    b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
+    b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
     uint64_t pixels = uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * 2 * sizeof(glm::vec4),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");

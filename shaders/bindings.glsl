@@ -31,11 +31,11 @@ layout(binding = BINDING_NORMALS) uniform usamplerBuffer normal_texels;
 layout(binding = BINDING_SPHERES) uniform usamplerBuffer sphere_texels;
 layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
 layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
-layout(std430, binding = BINDING_PUNCTUAL) readonly buffer Punctual { PunctualLight punctual[]; };
+layout(binding = BINDING_PUNCTUAL) uniform usamplerBuffer punctual_texels;
 layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
-layout(std430, binding = BINDING_MOTION_TRACKS) readonly buffer Tracks { MotionTrack tracks[]; };
-layout(std430, binding = BINDING_MOTION_KEYS) readonly buffer Keys { MotionKey motion_keys[]; };
+layout(binding = BINDING_MOTION_TRACKS) uniform usamplerBuffer track_texels;
+layout(binding = BINDING_MOTION_KEYS) uniform usamplerBuffer key_texels;
 
 BvhNode node_at(uint i) {
     uvec4 a = texelFetch(node_texels, int(2u * i));
@@ -77,6 +77,30 @@ Material material_at(uint i) {
 AreaLight light_at(uint i) {
     uvec4 a = texelFetch(light_texels, int(i));
     return AreaLight(a.x, a.y, uintBitsToFloat(a.z), uintBitsToFloat(a.w));
+}
+
+PunctualLight punctual_at(uint i) {
+    vec4 a = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i)));
+    vec4 b = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 1u)));
+    vec4 c = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 2u)));
+    uvec4 d = texelFetch(punctual_texels, int(4u * i + 3u));
+    return PunctualLight(a.xyz, floatBitsToUint(a.w), b.xyz, b.w, c.xyz, c.w, d.x, d.y, d.z,
+                         d.w);
+}
+
+MotionTrack track_at(uint i) {
+    uvec4 a = texelFetch(track_texels, int(i));
+    return MotionTrack(a.x, a.y, a.z, a.w);
+}
+
+// A key's time alone (the binary search reads only that) and the whole key.
+float key_time(uint i) { return uintBitsToFloat(texelFetch(key_texels, int(4u * i + 3u)).x); }
+MotionKey key_at(uint i) {
+    vec4 r0 = uintBitsToFloat(texelFetch(key_texels, int(4u * i)));
+    vec4 r1 = uintBitsToFloat(texelFetch(key_texels, int(4u * i + 1u)));
+    vec4 r2 = uintBitsToFloat(texelFetch(key_texels, int(4u * i + 2u)));
+    uvec4 t = texelFetch(key_texels, int(4u * i + 3u));
+    return MotionKey(r0, r1, r2, uintBitsToFloat(t.x), t.y, t.z, t.w);
 }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers

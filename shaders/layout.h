@@ -22,11 +22,10 @@ using vec4 = glm::vec4;
 #endif
 
 // ---- Descriptor bindings (set 0) -------------------------------------------------------------
-// The uniform globals; uniform texel buffers for the read-only scene data traversal and shading
-// fetch at varying indices (BvhNode[], Triangle[], TriangleNormals[], Sphere[], Material[],
-// AreaLight[]), read as 16-byte RGBA32UI texels by bindings.glsl's node_at, stored_triangle,
-// normals_at, stored_sphere, material_at and light_at, the same bytes as the structs; storage
-// buffers for the rest. lavapipe loads a storage buffer at a per-lane index with a scalar
+// The uniform globals; uniform texel buffers for all the read-only scene data, which traversal
+// and shading fetch at indices that differ across lanes (BvhNode[], Triangle[], Sphere[], ...),
+// read as 16-byte RGBA32UI texels by bindings.glsl's node_at, stored_triangle, ... (the same
+// bytes as the structs); storage buffers for what the kernels write and the primitive index. lavapipe loads a storage buffer at a per-lane index with a scalar
 // loop over the lanes; a texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on
 // bench_100k, README "Speed").
 DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
@@ -37,11 +36,11 @@ DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[], texel buffer
 DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[], texel buffer
 DRT_CONST uint BINDING_MATERIALS = 6;  // Material[], texel buffer
 DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[], texel buffer (emitters sampled by NEE)
-DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[]
+DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[], texel buffer
 DRT_CONST uint BINDING_ACCUM = 9;      // vec4[2 * pixels]: (sum rgb, count), (Kahan compensation)
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
-DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[]: key range of each moving node
-DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[]: the keys of all tracks
+DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[] (texels): each moving node's keys
+DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[] (texels): the keys of all tracks
 DRT_CONST uint BINDING_COUNT = 13;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------

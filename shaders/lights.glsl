@@ -131,7 +131,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
 // (I / d^2 for point and spot, with the spot's smooth cone falloff from the KHR_lights_punctual
 // specification; E for directional lights).
 LightSample sample_punctual(uint i, vec3 p, float time) {
-    PunctualLight l = punctual[i];
+    PunctualLight l = punctual_at(i);
     LightSample ls;
     ls.prim = NONE;
     if (HAS_MOTION && l.motion != NONE) {

@@ -15,20 +15,26 @@ struct Affine {
 
 // The track's pose at `time` (clamped to its keys): binary search, then a linear blend.
 Affine motion_at(uint track, float time) {
-    MotionTrack tr = tracks[track];
+    MotionTrack tr = track_at(track);
     uint lo = tr.first;
     uint hi = tr.first + tr.count - 1u;
-    if (time <= motion_keys[lo].time) return Affine(motion_keys[lo].row0, motion_keys[lo].row1, motion_keys[lo].row2);
-    if (time >= motion_keys[hi].time) return Affine(motion_keys[hi].row0, motion_keys[hi].row1, motion_keys[hi].row2);
+    if (time <= key_time(lo)) {
+        MotionKey k = key_at(lo);
+        return Affine(k.row0, k.row1, k.row2);
+    }
+    if (time >= key_time(hi)) {
+        MotionKey k = key_at(hi);
+        return Affine(k.row0, k.row1, k.row2);
+    }
     loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (hi - lo > 1u) { // invariant: key[lo].time <= time < key[hi].time
         loop_iterations++;
         uint mid = (lo + hi) / 2u;
-        if (motion_keys[mid].time <= time) lo = mid;
+        if (key_time(mid) <= time) lo = mid;
         else hi = mid;
     }
-    MotionKey a = motion_keys[lo];
-    MotionKey b = motion_keys[hi];
+    MotionKey a = key_at(lo);
+    MotionKey b = key_at(hi);
     float u = (time - a.time) / (b.time - a.time);
     return Affine(mix(a.row0, b.row0, u), mix(a.row1, b.row1, u), mix(a.row2, b.row2, u));
 }
