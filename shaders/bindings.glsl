@@ -1,15 +1,16 @@
 // bindings.glsl — the descriptor set of the render kernels, declared from layout.h's binding
-// numbers, and the little state every kernel invocation keeps (loop_iterations). render.comp and the shader unit tests include it, so both read the scene exactly
-// the way the host (host/render.cpp) uploads it.
+// numbers, the functions that read its records, and the little state every kernel invocation
+// keeps (loop_iterations). render.comp, adaptive.comp and the shader unit tests include it, so
+// all of them read the scene exactly the way the host (host/render.cpp) uploads it.
 #ifndef DRT_BINDINGS_GLSL
 #define DRT_BINDINGS_GLSL
 
 #include "layout.h"
 
-layout(constant_id = 0) const uint FEATURES = 0u;
-layout(constant_id = 1) const uint SAMPLER = 2u;
-layout(constant_id = 2) const uint LIGHT_SAMPLES = 1u;
-layout(constant_id = 3) const bool LOOP_BUDGETED = false; // lavapipe's loop limit applies
+layout(constant_id = SPEC_FEATURES) const uint FEATURES = 0u;
+layout(constant_id = SPEC_SAMPLER) const uint SAMPLER = 2u;
+layout(constant_id = SPEC_LIGHT_SAMPLES) const uint LIGHT_SAMPLES = 1u;
+layout(constant_id = SPEC_LOOP_BUDGETED) const bool LOOP_BUDGETED = false; // lavapipe's limit
 
 const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
 const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;
@@ -21,21 +22,22 @@ const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
-// The BVH and the primitives are texel buffers (16-byte texels, layout.h BINDING_NODES):
-// read through the texture path, which on lavapipe gathers all the lanes at once, where a
-// storage-buffer load with a varying index runs a scalar loop over them.
+// The read-only scene data are texel buffers (16-byte texels, layout.h's bindings), read
+// through the texture path, which on lavapipe gathers all the lanes at once, where a
+// storage-buffer load at an index that differs across lanes runs a scalar loop over them.
 layout(binding = BINDING_NODES) uniform usamplerBuffer node_texels;
-layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
 layout(binding = BINDING_TRIANGLES) uniform usamplerBuffer triangle_texels;
 layout(binding = BINDING_NORMALS) uniform usamplerBuffer normal_texels;
 layout(binding = BINDING_SPHERES) uniform usamplerBuffer sphere_texels;
 layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
 layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
 layout(binding = BINDING_PUNCTUAL) uniform usamplerBuffer punctual_texels;
-layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
-layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 layout(binding = BINDING_MOTION_TRACKS) uniform usamplerBuffer track_texels;
 layout(binding = BINDING_MOTION_KEYS) uniform usamplerBuffer key_texels;
+// One uint a record (no gain as a texel buffer, measured), and what the kernels write.
+layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
+layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
+layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 
 BvhNode node_at(uint i) {
     uvec4 a = texelFetch(node_texels, int(2u * i));
