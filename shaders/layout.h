@@ -25,9 +25,10 @@ using vec4 = glm::vec4;
 // The uniform globals; uniform texel buffers for all the read-only scene data, which traversal
 // and shading fetch at indices that differ across lanes (BvhNode[], Triangle[], Sphere[], ...),
 // read as 16-byte RGBA32UI texels by bindings.glsl's node_at, stored_triangle, ... (the same
-// bytes as the structs); storage buffers for what the kernels write and the primitive index. lavapipe loads a storage buffer at a per-lane index with a scalar
-// loop over the lanes; a texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on
-// bench_100k, README "Speed").
+// bytes as the structs); storage buffers for what the kernels write and the primitive index.
+// lavapipe loads a storage buffer at a per-lane index with a scalar loop over the lanes; a
+// texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on bench_100k, README
+// "Speed").
 DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
 DRT_CONST uint BINDING_NODES = 1;      // BvhNode[], texel buffer
 DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[]: BVH leaf order -> primitive id
