@@ -64,7 +64,7 @@ class AdaptiveSampler {
     vk::Buffer color_, state_, list_, scratch_;
     // One pipeline per kernel mode (layout.h ADAPTIVE_*): both trace modes use the one at
     // ADAPTIVE_TRACE_COARSE, so ADAPTIVE_TRACE_LIST's entry stays empty.
-    std::array<std::unique_ptr<vk::ComputePipeline>, 6> pipelines_;
+    std::array<std::unique_ptr<vk::ComputePipeline>, gpu::ADAPTIVE_ARGS + 1> pipelines_;
     vk::ComputePipeline& pipeline(uint32_t mode);
 };
 

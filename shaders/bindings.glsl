@@ -82,11 +82,11 @@ AreaLight light_at(uint i) {
 }
 
 PunctualLight punctual_at(uint i) {
-    vec4 a = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i)));
+    uvec4 a = texelFetch(punctual_texels, int(4u * i)); // .w is the kind: kept as a uint
     vec4 b = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 1u)));
     vec4 c = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 2u)));
     uvec4 d = texelFetch(punctual_texels, int(4u * i + 3u));
-    return PunctualLight(a.xyz, floatBitsToUint(a.w), b.xyz, b.w, c.xyz, c.w, d.x, d.y, d.z,
+    return PunctualLight(uintBitsToFloat(a.xyz), a.w, b.xyz, b.w, c.xyz, c.w, d.x, d.y, d.z,
                          d.w);
 }
 

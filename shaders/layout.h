@@ -279,6 +279,7 @@ DRT_CONST uint ADAPTIVE_TRACE_LIST = 2;   // trace the claimed points
 DRT_CONST uint ADAPTIVE_RESOLVE = 3;      // add the band's area-weighted cells to the pixels
 DRT_CONST uint ADAPTIVE_COMMIT = 4;       // add each pixel's pass estimate (count 1) to accum
 DRT_CONST uint ADAPTIVE_ARGS = 5; // indirect dispatches: trace the claims, decide the children
+                                  // (the last mode: host/adaptive.h sizes its pipelines by it)
 DRT_CONST uint ADAPTIVE_WORKGROUP_SIZE = 64; // 1D dispatches: invocation = first + global id
 DRT_CONST uint ADAPTIVE_MAX_DEPTH = 6;
 
