@@ -43,10 +43,16 @@ vec3 offset_ray(vec3 p, vec3 p_err, vec3 n) {
                 next_float_away(o.z, offset.z));
 }
 
+// a^2 / (a^2 + b^2) for densities a, b >= 0, written with their ratio so that a huge density
+// (a nearly mirror-like metal lobe) cannot overflow its square into inf / inf.
 float power_heuristic(float a, float b) {
-    float a2 = a * a;
-    float b2 = b * b;
-    return a2 + b2 > 0.0 ? a2 / (a2 + b2) : 0.0;
+    if (a >= b) {
+        if (a <= 0.0) return 0.0;
+        float r = b / a;
+        return 1.0 / (1.0 + r * r);
+    }
+    float r = a / b;
+    return r * r / (1.0 + r * r);
 }
 
 float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
@@ -122,13 +128,16 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
     return sh;
 }
 
-// Direct light at a diffuse vertex: LIGHT_SAMPLES area-light samples and every punctual light,
-// each with a shadow ray. n is the shading normal and ng the geometric normal, both facing the
-// viewer. With n light samples, MIS weighs the light strategy by n * pdf (Veach 9.2.4).
-// Directions are judged against the shading normal alone, as Mitsuba 3 does (no geometric
-// test); a shadow ray leaves from the side of the surface it goes to.
-vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, float time, uint from,
-                  inout Sampler s, inout uint rays) {
+// Direct light at a vertex whose lobe is diffuse or fuzzy metal: LIGHT_SAMPLES area-light
+// samples and every punctual light, each with a shadow ray. Both lobes sample their directions
+// with weight = albedo, so f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
+// diffuse, fuzz_pdf about the mirror direction for metal (materials.glsl). n is the shading
+// normal and ng the geometric normal, both facing the viewer. With n light samples, MIS weighs
+// the light strategy by n * pdf (Veach 9.2.4). Directions are judged against the shading
+// normal alone, as Mitsuba 3 does (no geometric test; a metal direction below it is absorbed
+// as fuzz() absorbs it); a shadow ray leaves from the side of the surface it goes to.
+vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, vec3 mirror,
+                  float roughness, float time, uint from, inout Sampler s, inout uint rays) {
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
@@ -143,21 +152,19 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, float time, 
             loop_iterations++;
             loop_iterations += MASKED_LOOPS_LIGHT_SAMPLE; // bindings.glsl
             LightSample ls;
+            if (k < area) ls = sample_area_light(p, time, s);
+            else ls = sample_punctual(k - area, p, time);
+            float cos_s = dot(n, ls.dir);
+            float bsdf_pdf = metal ? fuzz_pdf(ls.dir, mirror, roughness) : max(cos_s, 0.0) / PI;
             float weight = 1.0; // punctual: a delta light, no MIS
-            if (k < area) {
-                ls = sample_area_light(p, time, s);
-                float bsdf_pdf = max(dot(n, ls.dir), 0.0) / PI;
+            if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
                          (float(LIGHT_SAMPLES) * ls.pdf);
-            } else {
-                ls = sample_punctual(k - area, p, time);
-            }
-            float cos_s = dot(n, ls.dir);
             bool usable = k < area ? ls.pdf > 0.0 : max3(ls.radiance) > 0.0;
-            if (usable && cos_s > 0.0) {
+            if (usable && cos_s > 0.0 && bsdf_pdf > 0.0) {
                 rays++;
                 if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from))
-                    result += (albedo / PI) * ls.radiance * cos_s * weight;
+                    result += albedo * bsdf_pdf * ls.radiance * weight;
             }
         } while (++k < count);
     }
@@ -204,17 +211,25 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         if (depth >= globals.max_bounces) break;
 
         uint lobe = choose_lobe(m, next_1d(s));
+        bool glass = HAS_GLASS && lobe == LOBE_GLASS;
+        bool metal = HAS_METAL && lobe == LOBE_METAL;
+        vec3 mirror = reflect(ray.dir, nv);
+        // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
+        // perfect mirror and glass are followed along their sampled direction only. One call
+        // site for both lobes (bindings.glsl, "Loops on lavapipe").
+        if (!glass && (!metal || m.roughness > 0.0))
+            L += beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal, mirror,
+                                     m.roughness, ray.time, hit.prim, s, rays);
         vec3 dir;
         vec3 weight;
-        if (HAS_GLASS && lobe == LOBE_GLASS) {
+        if (glass) {
             if (!scatter_glass(m, ray.dir, ns, front, s, dir, weight)) break;
             specular = true;
-        } else if (HAS_METAL && lobe == LOBE_METAL) {
+        } else if (metal) {
             if (!scatter_metal(m, ray.dir, nv, s, dir, weight)) break;
-            specular = true;
+            specular = m.roughness <= 0.0;
+            prev_pdf = specular ? 0.0 : fuzz_pdf(dir, mirror, m.roughness);
         } else {
-            L += beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, ray.time, hit.prim,
-                                     s, rays);
             dir = cosine_hemisphere(nv, next_2d(s));
             float cos_o = dot(dir, nv);
             if (cos_o <= 0.0) break;

@@ -56,6 +56,29 @@ bool fuzz(vec3 r, float roughness, vec3 side, inout Sampler s, out vec3 dir) {
     return dot(dir, side) > 0.0;
 }
 
+// Solid-angle density of fuzz()'s direction d = normalize(r + roughness * ball), r unit:
+// the point x is uniform in the ball B(r, roughness) of volume V = 4/3 pi roughness^3, and the
+// directions through a solid angle dw collect the ball's volume along that ray, the integral of
+// t^2 dt over the chord [t0, t1] where the ray from the origin crosses B, so
+// pdf(d) = (t1^3 - t0^3) / (3 V) = (t1^3 - t0^3) / (4 pi roughness^3).
+// The chord solves |t d - r|^2 = roughness^2: t = b -+ sqrt(disc), b = d . r,
+// disc = roughness^2 - |d x r|^2 (not b^2 - 1 + roughness^2, which cancels for small lobes);
+// t0 is clamped at 0 when the origin lies in the ball (roughness >= 1). Directions fuzz()
+// absorbs keep this density: absorption is the estimator's zero, not a renormalised pdf.
+float fuzz_pdf(vec3 d, vec3 r, float roughness) {
+    vec3 c = cross(d, r);
+    float disc = roughness * roughness - dot(c, c);
+    float b = dot(d, r);
+    if (disc <= 0.0) return 0.0;
+    float h = sqrt(disc);
+    float t1 = b + h;
+    float t0 = max(b - h, 0.0);
+    if (t1 <= 0.0) return 0.0;
+    // t1^3 - t0^3 = (t1 - t0)(t1^2 + t1 t0 + t0^2), without the cancellation.
+    return (t1 - t0) * (t1 * t1 + t1 * t0 + t0 * t0) /
+           (4.0 * PI * roughness * roughness * roughness);
+}
+
 // Metal: wo is the incoming ray direction, ns the shading normal facing it.
 bool scatter_metal(Material m, vec3 wo, vec3 ns, inout Sampler s, out vec3 dir,
                    out vec3 weight) {

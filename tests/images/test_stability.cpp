@@ -299,10 +299,12 @@ TEST(Stability, FacetedMeshHasNoAcneAndNoLeaksNearAndFarFromTheOrigin) {
 
 TEST(Stability, FirefliesThroughRoughMetalStayBoundedAndAreReported) {
     // A small bright sphere light (radius 0.02, radiance 2000) seen in a rough metal floor
-    // (albedo 0.9, roughness 0.3): a reflected ray rarely finds the light, and when it does the
-    // sample carries albedo x radiance = 1800 (scatter_metal's weight is the albedo, no pdf
-    // division), the largest value any sample can have, so no pixel may exceed it. drt has no
-    // sample clamping: the fireflies are left in (docs/stability.md); this prints their size.
+    // (albedo 0.9, roughness 0.3). With BSDF sampling alone (--light-samples 0) a reflected ray
+    // rarely finds the light, and when it does the sample carries albedo x radiance = 1800
+    // (scatter_metal's weight is the albedo), the largest value any sample can have: fireflies.
+    // With next-event estimation from the metal lobe's density and MIS (the default), the light
+    // is sampled directly and the BSDF hits are weighted down, so they shrink. drt has no
+    // sample clamping (docs/stability.md); this prints both.
     Scene s;
     Material metal;
     metal.base_color = vec3(0.9f);
@@ -319,34 +321,43 @@ TEST(Stability, FirefliesThroughRoughMetalStayBoundedAndAreReported) {
     rs.spp = 16;
     rs.max_bounces = 1;
     const int seeds = 6;
-    std::vector<double> sum(1024, 0), sum2(1024, 0);
-    double largest = 0;
-    for (int k = 0; k < seeds; ++k) {
-        rs.seed = k;
-        Image im = render(s, rs);
-        expect_finite(im);
-        for (size_t i = 0; i < 1024; ++i) {
-            double v = im.rgba[4 * i];
-            sum[i] += v, sum2[i] += v * v;
-            largest = std::max(largest, v);
+    double largest[2] = {0, 0}, mean_var[2] = {0, 0}, median[2] = {0, 0};
+    for (uint32_t nee : {0u, 1u}) {
+        rs.light_samples = nee;
+        std::vector<double> sum(1024, 0), sum2(1024, 0);
+        for (int k = 0; k < seeds; ++k) {
+            rs.seed = k;
+            Image im = render(s, rs);
+            expect_finite(im);
+            for (size_t i = 0; i < 1024; ++i) {
+                double v = im.rgba[4 * i];
+                sum[i] += v, sum2[i] += v * v;
+                largest[nee] = std::max(largest[nee], v);
+            }
         }
+        double max_var = 0, mean = 0;
+        std::vector<double> means;
+        for (size_t i = 0; i < 1024; ++i) {
+            double v = (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1);
+            mean_var[nee] += v / 1024, max_var = std::max(max_var, v);
+            mean += sum[i] / seeds / 1024;
+            means.push_back(sum[i] / seeds);
+        }
+        std::nth_element(means.begin(), means.begin() + 512, means.end());
+        median[nee] = means[512];
+        std::printf("[ fireflies ] light samples %u, 16 spp x %d seeds: largest pixel %.1f, "
+                    "image mean %.3f, median pixel %.3g, mean pixel variance %.3g, largest "
+                    "pixel variance %.3g\n",
+                    nee, seeds, largest[nee], mean, median[nee], mean_var[nee], max_var);
+        EXPECT_LE(largest[nee], 1800.0 * (1 + 1e-5));
     }
-    double mean_var = 0, max_var = 0, mean = 0;
-    std::vector<double> means;
-    for (size_t i = 0; i < 1024; ++i) {
-        double v = (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1);
-        mean_var += v / 1024, max_var = std::max(max_var, v), mean += sum[i] / seeds / 1024;
-        means.push_back(sum[i] / seeds);
-    }
-    std::nth_element(means.begin(), means.begin() + 512, means.end());
-    std::printf("[ fireflies ] 16 spp x %d seeds: largest pixel %.1f, image mean %.3f, median "
-                "pixel %.3g, mean pixel variance %.1f, largest pixel variance %.1f\n",
-                seeds, largest, mean, means[512], mean_var, max_var);
-    EXPECT_LE(largest, 1800.0 * (1 + 1e-5));
-    // The scene does make fireflies (else the test would measure nothing): some pixel of 16
-    // samples caught the light, worth 1800 / 16 = 112 at least, far above the median.
-    EXPECT_GE(largest, 1800.0 / 16 * 0.999);
-    EXPECT_GT(largest, 100.0 * means[512]);
+    // BSDF sampling alone does make fireflies (else the test would measure nothing): some
+    // pixel of 16 samples caught the light, worth 1800 / 16 = 112 at least, far above the
+    // median. Next-event estimation brings the largest pixel and the variance down tenfold.
+    EXPECT_GE(largest[0], 1800.0 / 16 * 0.999);
+    EXPECT_GT(largest[0], 100.0 * median[0]);
+    EXPECT_LT(largest[1], largest[0] / 10.0);
+    EXPECT_LT(mean_var[1], mean_var[0] / 10.0);
 }
 
 // ---- Degenerate input -----------------------------------------------------------------------
