@@ -1,8 +1,9 @@
 // integrate.glsl — the path tracer: radiance along one camera ray (Kajiya 1986), with
-// next-event estimation at diffuse vertices combined with BSDF sampling by multiple importance
-// sampling (Veach 1997, power heuristic), specular (metal, glass) vertices followed by their
-// sampled direction only, and Russian roulette (unbiased: survivors are divided by the
-// survival probability). `max_bounces` counts scattering events (DESIGN.md, --max-bounces).
+// next-event estimation at diffuse and rough-metal vertices combined with BSDF sampling by
+// multiple importance sampling (Veach 1997, power heuristic), perfect mirrors and glass
+// followed by their sampled direction only, and Russian roulette (unbiased: survivors are
+// divided by the survival probability). `max_bounces` counts scattering events (DESIGN.md,
+// --max-bounces).
 #ifndef DRT_INTEGRATE_GLSL
 #define DRT_INTEGRATE_GLSL
 
