@@ -424,6 +424,60 @@ TEST(PunctualLights, SpotConeAndDirectionalFollowTheExtension) {
     EXPECT_NEAR(pixel(d, 16, 16).x, 0.6 / glm::pi<double>() * 3.0 * std::sqrt(0.5), 1e-5);
 }
 
+TEST(PunctualLights, RoughMetalShowsAPointLightThroughItsLobeDensity) {
+    // A point light can only be reached by next-event estimation, so a rough metal floor shows
+    // it exactly where its fuzzy lobe has density: the radiance towards the eye is
+    // f cos I / d^2 with f cos = albedo * pdf(l) (the lobe's weight is its albedo), pdf the
+    // density of normalize(R + r * ball) at the light direction l: the ball's volume along l,
+    // (t1^3 - t0^3) / (4 pi r^3) over the chord [t0, t1] of the ray from the origin through
+    // the ball B(R, r) (materials.glsl fuzz_pdf), here in double precision. Regular sampling
+    // at 1 spp evaluates it at each pixel's centre; nothing else lights the floor.
+    Scene s;
+    Material metal;
+    metal.base_color = vec3(0.8f);
+    metal.metallic = 1.0f;
+    metal.roughness = 0.5f;
+    s.materials.push_back(metal);
+    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
+    PunctualLight point;
+    point.position = vec3(0.3f, 1.5f, 0.2f);
+    point.intensity = vec3(5.0f);
+    s.punctual_lights.push_back(point);
+    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f)); // floor [-1, 1]^2
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 1;
+    rs.max_bounces = 1;
+    rs.sampler = gpu::SAMPLER_REGULAR;
+    Image im = render(s, rs);
+    auto pdf = [](dvec3 d, dvec3 r, double rough) {
+        dvec3 c = glm::cross(d, r);
+        double b = glm::dot(d, r), disc = rough * rough - glm::dot(c, c);
+        if (disc <= 0) return 0.0;
+        double t1 = b + std::sqrt(disc), t0 = std::max(b - std::sqrt(disc), 0.0);
+        double volume = 4.0 / 3.0 * glm::pi<double>() * rough * rough * rough;
+        return t1 <= 0 ? 0.0 : (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * volume);
+    };
+    int lit = 0;
+    double brightest = 0;
+    for (uint32_t j = 0; j < 16; ++j)
+        for (uint32_t i = 0; i < 16; ++i) {
+            dvec3 p(2.0 * (i + 0.5) / 16.0 - 1.0, 0.0, -(1.0 - 2.0 * (j + 0.5) / 16.0));
+            dvec3 wo = glm::normalize(p - dvec3(0, 1, 0));
+            dvec3 r = glm::reflect(wo, dvec3(0, 1, 0));
+            dvec3 to = dvec3(point.position) - p;
+            double d2 = glm::dot(to, to);
+            dvec3 l = to / std::sqrt(d2);
+            double want = 0.8 * pdf(l, r, 0.5) * 5.0 / d2;
+            EXPECT_NEAR(pixel(im, i, j).x, want, 2e-4 + 2e-3 * want) << i << "," << j;
+            lit += want > 0.0;
+            brightest = std::max(brightest, want);
+        }
+    EXPECT_GT(lit, 20);           // the highlight covers some pixels ...
+    EXPECT_LT(lit, 256);          // ... and not all of them: the lobe's edge is in the image
+    EXPECT_GT(brightest, 0.5);
+}
+
 // ---- Shading normals ------------------------------------------------------------------------
 
 TEST(ShadingNormals, AreTurnedToFaceTheIncomingRay) {
