@@ -249,19 +249,23 @@ std::vector<VkDescriptorType> render_bindings() {
 }
 
 template <typename T>
-static vk::Buffer storage(vk::Context& ctx, const std::vector<T>& data, const char* what,
-                          VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) {
+static vk::Buffer upload(vk::Context& ctx, const std::vector<T>& data, const char* what,
+                         VkBufferUsageFlags usage) {
     vk::Buffer b(ctx, data.size() * sizeof(T), usage, what);
     b.upload(data.data(), data.size() * sizeof(T));
     return b;
 }
 
-// The records traversal reads most, as texel buffers of 16-byte texels (layout.h,
-// BINDING_NODES).
+template <typename T>
+static vk::Buffer storage(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+    return upload(ctx, data, what, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+// The read-only scene data, as texel buffers of 16-byte texels (layout.h's bindings).
 template <typename T>
 static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
     static_assert(sizeof(T) % 16 == 0, "a texel buffer holds whole 16-byte texels");
-    return storage(ctx, data, what, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    return upload(ctx, data, what, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,

@@ -103,8 +103,8 @@ DRT_CONST uint LOOP_BUDGET = 60000;
 // which bounds a tree to 2^27 nodes (flatten() refuses more; the loader's limits on triangles
 // and spheres keep real scenes far below).
 DRT_CONST uint NODE_REF_COUNT_BITS = 5;
-DRT_CONST uint NODE_REF_COUNT_MASK = 31;
-DRT_CONST uint BVH_MAX_LEAF = 31;
+DRT_CONST uint NODE_REF_COUNT_MASK = (1u << NODE_REF_COUNT_BITS) - 1u;
+DRT_CONST uint BVH_MAX_LEAF = NODE_REF_COUNT_MASK;
 struct BvhNode {
     vec3 lo;
     uint left_first;

@@ -19,20 +19,18 @@ static uint32_t find_memory(const Context& ctx, uint32_t type_bits, VkMemoryProp
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
                Memory kind)
     : ctx_(&ctx), size_(size < 16 ? 16 : (size + 15) / 16 * 16) {
-    bool storage = usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    if (storage && size_ > ctx.properties.limits.maxStorageBufferRange)
-        throw Error("too large for the device: the " + what + " buffer needs " +
-                    std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
-                    std::to_string(ctx.properties.limits.maxStorageBufferRange >> 20) +
-                    " MiB per storage buffer (a smaller scene or image fits)");
-    bool texels = usage & VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    const VkDeviceSize texel_limit =
-        VkDeviceSize(ctx.properties.limits.maxTexelBufferElements) * 16; // 16-byte texels
-    if (texels && size_ > texel_limit)
-        throw Error("too large for the device: the " + what + " buffer needs " +
-                    std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
-                    std::to_string(texel_limit >> 20) +
-                    " MiB per texel buffer (a smaller scene fits)");
+    const VkPhysicalDeviceLimits& limits = ctx.properties.limits;
+    auto fits = [&](VkBufferUsageFlags kind, VkDeviceSize limit, const char* per) {
+        if ((usage & kind) && size_ > limit)
+            throw Error("too large for the device: the " + what + " buffer needs " +
+                        std::to_string(size_ >> 20) + " MiB, " + ctx.device_name() + " allows " +
+                        std::to_string(limit >> 20) + " MiB per " + per +
+                        " (a smaller scene or image fits)");
+    };
+    fits(VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, limits.maxStorageBufferRange, "storage buffer");
+    fits(VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+         VkDeviceSize(limits.maxTexelBufferElements) * 16, "texel buffer"); // 16-byte texels
+    const bool texels = usage & VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     // A failure part-way leaves no Vulkan object behind: the destructor of a constructor that
     // throws never runs.
     try {

@@ -86,6 +86,67 @@ inline double mean_red(const Image& im, uint32_t x0, uint32_t y0, uint32_t x1, u
     return s / double((x1 - x0) * (y1 - y0));
 }
 
+inline Material metal(glm::vec3 albedo, float roughness) {
+    Material m;
+    m.base_color = albedo;
+    m.metallic = 1.0f;
+    m.roughness = roughness;
+    return m;
+}
+
+// A rough metal floor (y = 0, 10 x 10) under a sphere light of the given radius and radiance
+// at (0, 1, -3), black around, seen from (0, 1, 1) looking down the floor towards the light's
+// reflection: the glossy-reflection scene of the fireflies and next-event-estimation tests.
+inline Scene metal_floor_under_sphere_light(float albedo, float roughness, float radius,
+                                            float radiance, float yfov) {
+    Scene s;
+    s.materials = {metal(glm::vec3(albedo), roughness), emitter(glm::vec3(radiance))};
+    quad(s, glm::vec3(-5, 0, 5), glm::vec3(10, 0, 0), glm::vec3(0, 0, -10), 0);
+    s.spheres.push_back({glm::vec3(0, 1.0f, -3), radius, 1, 0});
+    s.camera = camera_at(glm::vec3(0, 1.0f, 1), yfov);
+    s.camera.forward = glm::normalize(glm::vec3(0, -0.45f, -1));
+    s.camera.up = glm::normalize(glm::cross(s.camera.right, s.camera.forward));
+    return s;
+}
+
+// Channel 0 of `seeds` renders with seeds first_seed, first_seed + 1, ...: each pixel's mean
+// and variance across them, the image mean and its standard error, the largest pixel.
+struct SeedStats {
+    double image_mean = 0, standard_error = 0, mean_pixel_variance = 0, largest_pixel_variance = 0;
+    double largest = 0, median_pixel = 0;
+};
+
+inline SeedStats seed_stats(const Scene& scene, RenderSettings rs, int seeds, uint32_t first_seed) {
+    const size_t n = size_t(rs.width) * rs.height;
+    std::vector<double> sum(n, 0.0), sum2(n, 0.0), means;
+    SeedStats st;
+    for (int k = 0; k < seeds; ++k) {
+        rs.seed = first_seed + uint32_t(k);
+        Image im = render(scene, rs);
+        expect_finite(im);
+        means.push_back(mean_red(im, 0, 0, rs.width, rs.height));
+        for (size_t i = 0; i < n; ++i) {
+            double v = im.rgba[4 * i];
+            sum[i] += v, sum2[i] += v * v;
+            st.largest = std::max(st.largest, v);
+        }
+    }
+    double var = 0;
+    for (double m : means) st.image_mean += m / seeds;
+    for (double m : means) var += (m - st.image_mean) * (m - st.image_mean) / (seeds - 1);
+    st.standard_error = std::sqrt(var / seeds);
+    std::vector<double> pixel_means(n);
+    for (size_t i = 0; i < n; ++i) {
+        double v = (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1);
+        st.mean_pixel_variance += v / double(n);
+        st.largest_pixel_variance = std::max(st.largest_pixel_variance, v);
+        pixel_means[i] = sum[i] / seeds;
+    }
+    std::nth_element(pixel_means.begin(), pixel_means.begin() + n / 2, pixel_means.end());
+    st.median_pixel = pixel_means[n / 2];
+    return st;
+}
+
 // Irradiance at p (normal n) from a Lambertian polygon of radiance L (Lambert 1760; Arvo,
 // "Analytic Methods for Simulated Light Transport", 1995, eq. 3.9):
 // E = L/2 |sum_i theta_i n . (R_i x R_i+1)/|R_i x R_i+1||, R_i unit vectors to the vertices.

@@ -241,50 +241,24 @@ TEST(Metal, RoughMetalNextEventEstimationAgreesWithBsdfSampling) {
     // estimation (--light-samples 1) as with BSDF sampling alone (0), within the noise measured
     // across seeds; and the first must be far less noisy. A wrong pdf (off by a constant, or by
     // the shape of the lobe) biases the first and fails here.
-    Scene s;
-    Material metal;
-    metal.base_color = vec3(0.9f);
-    metal.metallic = 1.0f;
-    metal.roughness = 0.5f;
-    s.materials = {metal, emitter(vec3(10.0f))};
-    quad(s, vec3(-5, 0, 5), vec3(10, 0, 0), vec3(0, 0, -10), 0);
-    s.spheres.push_back({vec3(0, 1.0f, -3), 0.3f, 1, 0});
-    s.camera = camera_at(vec3(0, 1.0f, 1), 0.8f);
-    s.camera.forward = glm::normalize(vec3(0, -0.45f, -1));
-    s.camera.up = glm::normalize(glm::cross(s.camera.right, s.camera.forward));
+    Scene s = metal_floor_under_sphere_light(0.9f, 0.5f, 0.3f, 10.0f, 0.8f);
     RenderSettings rs;
     rs.width = rs.height = 24;
     rs.spp = 64;
     rs.max_bounces = 1;
-    const int seeds = 6;
-    double mean[2], se[2], pixel_var[2];
+    SeedStats st[2];
     for (uint32_t nee : {0u, 1u}) {
         rs.light_samples = nee;
-        std::vector<double> means, sum(24 * 24, 0.0), sum2(24 * 24, 0.0);
-        for (int k = 0; k < seeds; ++k) {
-            rs.seed = 10 + k;
-            Image im = render(s, rs);
-            expect_finite(im);
-            means.push_back(mean_red(im, 0, 0, 24, 24));
-            for (size_t i = 0; i < sum.size(); ++i) {
-                double v = im.rgba[4 * i];
-                sum[i] += v, sum2[i] += v * v;
-            }
-        }
-        double m = 0, v = 0, pv = 0;
-        for (double x : means) m += x / seeds;
-        for (double x : means) v += (x - m) * (x - m) / (seeds - 1);
-        for (size_t i = 0; i < sum.size(); ++i)
-            pv += (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1) / double(sum.size());
-        mean[nee] = m, se[nee] = std::sqrt(v / seeds), pixel_var[nee] = pv;
+        st[nee] = seed_stats(s, rs, 6, 10);
         std::printf("[ metal nee ] light samples %u: image mean %.5f +- %.5f, pixel variance "
-                    "%.3g\n", nee, m, se[nee], pv);
+                    "%.3g\n", nee, st[nee].image_mean, st[nee].standard_error,
+                    st[nee].mean_pixel_variance);
     }
-    const double sigma = std::sqrt(se[0] * se[0] + se[1] * se[1]);
-    EXPECT_GT(mean[1], 0.01); // the light is seen in the floor
-    EXPECT_LT(sigma, 0.05 * mean[1]) << "too noisy to tell a bias";
-    EXPECT_NEAR(mean[1], mean[0], 4.0 * sigma);
-    EXPECT_LT(pixel_var[1], pixel_var[0] / 4.0);
+    const double sigma = std::hypot(st[0].standard_error, st[1].standard_error);
+    EXPECT_GT(st[1].image_mean, 0.01); // the light is seen in the floor
+    EXPECT_LT(sigma, 0.05 * st[1].image_mean) << "too noisy to tell a bias";
+    EXPECT_NEAR(st[1].image_mean, st[0].image_mean, 4.0 * sigma);
+    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / 4.0);
 }
 
 TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
@@ -433,11 +407,7 @@ TEST(PunctualLights, RoughMetalShowsAPointLightThroughItsLobeDensity) {
     // the ball B(R, r) (materials.glsl fuzz_pdf), here in double precision. Regular sampling
     // at 1 spp evaluates it at each pixel's centre; nothing else lights the floor.
     Scene s;
-    Material metal;
-    metal.base_color = vec3(0.8f);
-    metal.metallic = 1.0f;
-    metal.roughness = 0.5f;
-    s.materials.push_back(metal);
+    s.materials.push_back(metal(vec3(0.8f), 0.5f));
     quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
     PunctualLight point;
     point.position = vec3(0.3f, 1.5f, 0.2f);

@@ -305,59 +305,29 @@ TEST(Stability, FirefliesThroughRoughMetalStayBoundedAndAreReported) {
     // With next-event estimation from the metal lobe's density and MIS (the default), the light
     // is sampled directly and the BSDF hits are weighted down, so they shrink. drt has no
     // sample clamping (docs/stability.md); this prints both.
-    Scene s;
-    Material metal;
-    metal.base_color = vec3(0.9f);
-    metal.metallic = 1.0f;
-    metal.roughness = 0.3f;
-    s.materials = {metal, emitter(vec3(2000.0f))};
-    quad(s, vec3(-5, 0, 5), vec3(10, 0, 0), vec3(0, 0, -10), 0);
-    s.spheres.push_back({vec3(0, 1.0f, -3), 0.02f, 1, 0});
-    s.camera = camera_at(vec3(0, 1.0f, 1), 0.5f);
-    s.camera.forward = glm::normalize(vec3(0, -0.45f, -1));
-    s.camera.up = glm::normalize(glm::cross(s.camera.right, s.camera.forward));
+    Scene s = metal_floor_under_sphere_light(0.9f, 0.3f, 0.02f, 2000.0f, 0.5f);
     RenderSettings rs;
     rs.width = rs.height = 32;
     rs.spp = 16;
     rs.max_bounces = 1;
-    const int seeds = 6;
-    double largest[2] = {0, 0}, mean_var[2] = {0, 0}, median[2] = {0, 0};
+    SeedStats st[2];
     for (uint32_t nee : {0u, 1u}) {
         rs.light_samples = nee;
-        std::vector<double> sum(1024, 0), sum2(1024, 0);
-        for (int k = 0; k < seeds; ++k) {
-            rs.seed = k;
-            Image im = render(s, rs);
-            expect_finite(im);
-            for (size_t i = 0; i < 1024; ++i) {
-                double v = im.rgba[4 * i];
-                sum[i] += v, sum2[i] += v * v;
-                largest[nee] = std::max(largest[nee], v);
-            }
-        }
-        double max_var = 0, mean = 0;
-        std::vector<double> means;
-        for (size_t i = 0; i < 1024; ++i) {
-            double v = (sum2[i] - sum[i] * sum[i] / seeds) / (seeds - 1);
-            mean_var[nee] += v / 1024, max_var = std::max(max_var, v);
-            mean += sum[i] / seeds / 1024;
-            means.push_back(sum[i] / seeds);
-        }
-        std::nth_element(means.begin(), means.begin() + 512, means.end());
-        median[nee] = means[512];
-        std::printf("[ fireflies ] light samples %u, 16 spp x %d seeds: largest pixel %.1f, "
+        st[nee] = seed_stats(s, rs, 6, 0);
+        std::printf("[ fireflies ] light samples %u, 16 spp x 6 seeds: largest pixel %.1f, "
                     "image mean %.3f, median pixel %.3g, mean pixel variance %.3g, largest "
                     "pixel variance %.3g\n",
-                    nee, seeds, largest[nee], mean, median[nee], mean_var[nee], max_var);
-        EXPECT_LE(largest[nee], 1800.0 * (1 + 1e-5));
+                    nee, st[nee].largest, st[nee].image_mean, st[nee].median_pixel,
+                    st[nee].mean_pixel_variance, st[nee].largest_pixel_variance);
+        EXPECT_LE(st[nee].largest, 1800.0 * (1 + 1e-5));
     }
     // BSDF sampling alone does make fireflies (else the test would measure nothing): some
     // pixel of 16 samples caught the light, worth 1800 / 16 = 112 at least, far above the
     // median. Next-event estimation brings the largest pixel and the variance down tenfold.
-    EXPECT_GE(largest[0], 1800.0 / 16 * 0.999);
-    EXPECT_GT(largest[0], 100.0 * median[0]);
-    EXPECT_LT(largest[1], largest[0] / 10.0);
-    EXPECT_LT(mean_var[1], mean_var[0] / 10.0);
+    EXPECT_GE(st[0].largest, 1800.0 / 16 * 0.999);
+    EXPECT_GT(st[0].largest, 100.0 * st[0].median_pixel);
+    EXPECT_LT(st[1].largest, st[0].largest / 10.0);
+    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / 10.0);
 }
 
 // ---- Degenerate input -----------------------------------------------------------------------
