@@ -8,7 +8,7 @@
 
 #include "adaptive_spv.h"
 #include "render.h"
-#include "scene/scene.h"
+#include "error.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,7 +1,7 @@
 // image_io.cpp — OpenEXR (Imf::OutputFile with FLOAT channels) and PNG through stb.
 #include "image_io.h"
 
-#include "scene/scene.h"
+#include "error.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>

@@ -2,7 +2,7 @@
 #include "options.h"
 
 #include "layout.h"
-#include "scene/scene.h"
+#include "error.h"
 
 #include <algorithm>
 #include <cmath>

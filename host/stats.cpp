@@ -1,7 +1,7 @@
 // stats.cpp — writes RenderStats as JSON (nlohmann::json).
 #include "stats.h"
 
-#include "scene/scene.h"
+#include "error.h"
 
 #include <fstream>
 #include <nlohmann/json.hpp>

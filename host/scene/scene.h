@@ -4,9 +4,10 @@
 // shaders/layout.h. Nothing here knows about Vulkan.
 #pragma once
 
+#include "error.h"
+
 #include <cstdint>
 #include <glm/glm.hpp>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,11 +25,6 @@ inline constexpr uint32_t STATIC = 0xffffffffu;
 struct MotionTrack {
     std::vector<float> times;          // non-decreasing, first = shutter_open, last = close
     std::vector<glm::mat4> relative;   // one per time
-};
-
-// Every user-facing failure: one clear line, printed by main, exit code non-zero.
-struct Error : std::runtime_error {
-    using std::runtime_error::runtime_error;
 };
 
 struct Material {

@@ -2,7 +2,7 @@
 // thousands), mapping and staging copies.
 #include "vk/buffer.h"
 
-#include "scene/scene.h"
+#include "error.h"
 
 #include <cstring>
 #include <utility>

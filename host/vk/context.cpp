@@ -1,7 +1,7 @@
 // context.cpp — instance, validation messenger, device choice and the compute queue.
 #include "vk/context.h"
 
-#include "scene/scene.h"
+#include "error.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,7 +1,7 @@
 // pipeline.cpp — descriptor set layout, pipeline layout, shader module and compute pipeline.
 #include "vk/pipeline.h"
 
-#include "scene/scene.h"
+#include "error.h"
 
 #include <string>
 
