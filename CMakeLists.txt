@@ -50,20 +50,40 @@ drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/display.comp)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/adaptive.comp)
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
 
+# The host, one concept a file (README "How it works"): app/ (the commands), scene/ (reading
+# glTF), render/ (packing for the kernels, the BVH, the renderer), vk/ (Vulkan), image/ (EXR,
+# PNG), viewer/ (the window).
 add_library(drt_core STATIC
-  host/options.cpp
-  host/vk/context.cpp
-  host/vk/buffer.cpp
-  host/vk/pipeline.cpp
+  host/app/cli.cpp
+  host/app/options.cpp
+  host/app/setup.cpp
+  host/app/stats.cpp
+  host/image/image_io.cpp
+  host/render/adaptive.cpp
+  host/render/bindings.cpp
+  host/render/bvh.cpp
+  host/render/camera.cpp
+  host/render/features.cpp
+  host/render/flatten.cpp
+  host/render/geometry.cpp
+  host/render/lights.cpp
+  host/render/materials.cpp
+  host/render/motion.cpp
+  host/render/renderer.cpp
+  host/render/sampler.cpp
   host/scene/animation.cpp
   host/scene/gltf.cpp
-  host/bvh.cpp
-  host/render.cpp
-  host/adaptive.cpp
-  host/image_io.cpp
-  host/stats.cpp
-  host/cli.cpp
-  host/viewer.cpp)
+  host/viewer/controls.cpp
+  host/viewer/display.cpp
+  host/viewer/picking.cpp
+  host/viewer/progressive.cpp
+  host/viewer/viewer.cpp
+  host/viewer/window.cpp
+  host/vk/buffer.cpp
+  host/vk/context.cpp
+  host/vk/pipeline.cpp
+  host/vk/swapchain.cpp
+  host/vk/timer.cpp)
 add_dependencies(drt_core drt_shaders)
 target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_BINARY_DIR}/spirv)
@@ -72,7 +92,7 @@ target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZER
 target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw)
 
-add_executable(drt host/main.cpp)
+add_executable(drt host/app/main.cpp)
 target_compile_options(drt PRIVATE ${DRT_WARNINGS})
 target_link_libraries(drt PRIVATE drt_core)
 

@@ -24,6 +24,7 @@ layout(std430, binding = ADAPTIVE_BINDING_LIST) buffer List { uint list[]; };
 layout(std430, binding = ADAPTIVE_BINDING_SCRATCH) buffer Scratch { vec4 scratch[]; };
 
 #include "camera.glsl"
+#include "film.glsl"
 #include "integrate.glsl"
 
 uint fine() { return 1u << params.depth; } // lattice points per pixel side, S = 2^depth
@@ -45,11 +46,8 @@ void trace(uvec2 p) {
     vec2 film = vec2(params.origin_x, params.origin_y) + vec2(g) / float(fine());
     Sampler s = make_sampler(g.x, g.y, globals.seed ^ (params.pass * 0x9e3779b9u), 1u, 1u, 1u);
     s.dim = 1u; // dimension 0, the pixel position, is the lattice point itself
-    vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
-    float time = globals.shutter_open;
-    if (HAS_MOTION) time = mix(globals.shutter_open, globals.shutter_close, next_1d(s));
     uint rays = 0u;
-    vec3 L = radiance(camera_ray(film, lens, time), s, rays);
+    vec3 L = radiance(camera_sample(film, s), s, rays);
     // As in render.comp: a NaN or infinite sample marks a bug and is dropped, not kept.
     if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
     uint i = point_index(p);
@@ -59,7 +57,9 @@ void trace(uvec2 p) {
     state[i] = ADAPTIVE_POINT_DONE;
     atomicAdd(stats[STAT_PRIMARY_RAYS], 1u);
     atomicAdd(stats[STAT_TOTAL_RAYS], rays);
-    atomicMax(stats[STAT_LOOP_ITERATIONS], loop_iterations);
+    // A lattice point is traced once: one cut short by lavapipe's loop limit is kept and
+    // reported (bindings.glsl).
+    if (loop_limit_reached()) atomicAdd(stats[STAT_SAMPLES_CUT], 1u);
 }
 
 // The notes' colour difference, |r1 - r2| + |g1 - g2| + |b1 - b2|, on colours clamped to
@@ -78,10 +78,8 @@ void claim(uvec2 p) {
 }
 
 // Where cells list r (layout.h) starts in the list buffer, and where its count lives.
-uint cells_start(uint r) {
-    return ADAPTIVE_LIST_ITEMS + params.capacity + r * (params.capacity / 4u);
-}
-uint cells_count(uint r) { return 4u + 4u * r; }
+uint cells_start(uint r) { return adaptive_cells_start(r, params.capacity); }
+uint cells_count(uint r) { return adaptive_cells_count(r); }
 
 // A cell of level l (size S / 2^l): level 0, cell `id` of the band; level l > 0, child id % 4
 // of the id / 4-th cell that level l - 1 subdivided (listed by its centre). When its corners
@@ -146,7 +144,6 @@ vec3 resolve(uint x, uint y) {
     vec3 sum = vec3(0.0);
     for (uint dy = 0u; dy < 2u; ++dy) {
         for (uint dx = 0u; dx < 2u; ++dx) {
-            loop_iterations++;
             uint cx = x + dx, cy = y + dy;
             if (cx >= params.cells_x || cy < params.band_row0 ||
                 cy >= params.band_row0 + params.band_rows)
@@ -155,13 +152,11 @@ vec3 resolve(uint x, uint y) {
             vec2 lo = (vec2(-float(dx), -float(dy)) - vec2(params.origin_x, params.origin_y)) * fs;
             uvec2 base = uvec2(cx, cy - params.band_row0) * S;
             for (uint m = 0u; m < S * S;) {
-                loop_iterations++;
                 uvec2 f = uvec2(compact_bits(m), compact_bits(m >> 1u));
                 uint n = S;
                 uvec2 o;
                 float area;
                 for (uint l = 0u;; ++l) {
-                    loop_iterations++;
                     o = f & ~uvec2(n - 1u);
                     area = overlap(float(o.x), float(n), lo.x, fs) *
                            overlap(float(o.y), float(n), lo.y, fs);
@@ -179,17 +174,6 @@ vec3 resolve(uint x, uint y) {
         }
     }
     return sum;
-}
-
-// Kahan-compensated add into accumulation slot `pixel`, as render.comp's accumulate.
-void accumulate(uint pixel, vec4 x) {
-    precise vec4 sum = accum[2u * pixel];
-    precise vec4 c = accum[2u * pixel + 1u];
-    precise vec4 y = x - c;
-    precise vec4 t = sum + y;
-    c = (t - sum) - y;
-    accum[2u * pixel] = t;
-    accum[2u * pixel + 1u] = c;
 }
 
 void main() {

@@ -1,7 +1,8 @@
 // bindings.glsl — the descriptor set of the render kernels, declared from layout.h's binding
-// numbers, the functions that read its records, and the little state every kernel invocation
-// keeps (loop_iterations). render.comp, adaptive.comp and the shader unit tests include it, so
-// all of them read the scene exactly the way the host (host/render.cpp) uploads it.
+// numbers, the functions that read its records (strides from layout.h's *_TEXELS), and the
+// probe of lavapipe's loop limit. render.comp, adaptive.comp and the shader unit tests include
+// it, so all of them read the scene exactly the way the host (host/render/bindings.cpp)
+// uploads it.
 #ifndef DRT_BINDINGS_GLSL
 #define DRT_BINDINGS_GLSL
 
@@ -10,7 +11,7 @@
 layout(constant_id = SPEC_FEATURES) const uint FEATURES = 0u;
 layout(constant_id = SPEC_SAMPLER) const uint SAMPLER = 2u;
 layout(constant_id = SPEC_LIGHT_SAMPLES) const uint LIGHT_SAMPLES = 1u;
-layout(constant_id = SPEC_LOOP_BUDGETED) const bool LOOP_BUDGETED = false; // lavapipe's limit
+layout(constant_id = SPEC_LOOP_LIMITED) const bool LOOP_LIMITED = false; // lavapipe
 
 const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
 const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;
@@ -39,69 +40,72 @@ layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint pr
 layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 
+// Texel k of record i of a table whose records are `stride` texels long.
+#define DRT_TEXEL(table, stride, i, k) texelFetch(table, int((stride) * (i) + (k)))
+
 BvhNode node_at(uint i) {
-    uvec4 a = texelFetch(node_texels, int(2u * i));
-    uvec4 b = texelFetch(node_texels, int(2u * i + 1u));
+    uvec4 a = DRT_TEXEL(node_texels, NODE_TEXELS, i, 0u);
+    uvec4 b = DRT_TEXEL(node_texels, NODE_TEXELS, i, 1u);
     return BvhNode(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w);
 }
 
 // The triangle as stored (static: world space; moving: its node's space, see motion.glsl).
 Triangle stored_triangle(uint i) {
-    uvec4 a = texelFetch(triangle_texels, int(3u * i));
-    uvec4 b = texelFetch(triangle_texels, int(3u * i + 1u));
-    uvec4 c = texelFetch(triangle_texels, int(3u * i + 2u));
+    uvec4 a = DRT_TEXEL(triangle_texels, TRIANGLE_TEXELS, i, 0u);
+    uvec4 b = DRT_TEXEL(triangle_texels, TRIANGLE_TEXELS, i, 1u);
+    uvec4 c = DRT_TEXEL(triangle_texels, TRIANGLE_TEXELS, i, 2u);
     return Triangle(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w,
                     uintBitsToFloat(c.xyz), c.w);
 }
 
 // The sphere as stored (static: world space; moving: its node's space, see motion.glsl).
 Sphere stored_sphere(uint i) {
-    uvec4 a = texelFetch(sphere_texels, int(2u * i));
-    uvec4 b = texelFetch(sphere_texels, int(2u * i + 1u));
+    uvec4 a = DRT_TEXEL(sphere_texels, SPHERE_TEXELS, i, 0u);
+    uvec4 b = DRT_TEXEL(sphere_texels, SPHERE_TEXELS, i, 1u);
     vec4 c = uintBitsToFloat(a);
     return Sphere(c.xyz, c.w, b.x, b.y, b.z, b.w);
 }
 
 TriangleNormals normals_at(uint i) {
-    return TriangleNormals(uintBitsToFloat(texelFetch(normal_texels, int(3u * i))),
-                           uintBitsToFloat(texelFetch(normal_texels, int(3u * i + 1u))),
-                           uintBitsToFloat(texelFetch(normal_texels, int(3u * i + 2u))));
+    return TriangleNormals(uintBitsToFloat(DRT_TEXEL(normal_texels, NORMALS_TEXELS, i, 0u)),
+                           uintBitsToFloat(DRT_TEXEL(normal_texels, NORMALS_TEXELS, i, 1u)),
+                           uintBitsToFloat(DRT_TEXEL(normal_texels, NORMALS_TEXELS, i, 2u)));
 }
 
 Material material_at(uint i) {
-    vec4 base = uintBitsToFloat(texelFetch(material_texels, int(4u * i)));
-    vec4 emission = uintBitsToFloat(texelFetch(material_texels, int(4u * i + 1u)));
-    vec4 c = uintBitsToFloat(texelFetch(material_texels, int(4u * i + 2u)));
-    uvec4 d = texelFetch(material_texels, int(4u * i + 3u));
+    vec4 base = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, i, 0u));
+    vec4 emission = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, i, 1u));
+    vec4 c = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, i, 2u));
+    uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, i, 3u);
     return Material(base, emission, c.x, c.y, c.z, c.w, d.x, d.y, d.z, d.w);
 }
 
 AreaLight light_at(uint i) {
-    uvec4 a = texelFetch(light_texels, int(i));
+    uvec4 a = DRT_TEXEL(light_texels, AREA_LIGHT_TEXELS, i, 0u);
     return AreaLight(a.x, a.y, uintBitsToFloat(a.z), uintBitsToFloat(a.w));
 }
 
 PunctualLight punctual_at(uint i) {
-    uvec4 a = texelFetch(punctual_texels, int(4u * i)); // .w is the kind: kept as a uint
-    vec4 b = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 1u)));
-    vec4 c = uintBitsToFloat(texelFetch(punctual_texels, int(4u * i + 2u)));
-    uvec4 d = texelFetch(punctual_texels, int(4u * i + 3u));
+    uvec4 a = DRT_TEXEL(punctual_texels, PUNCTUAL_TEXELS, i, 0u); // .w is the kind, a uint
+    vec4 b = uintBitsToFloat(DRT_TEXEL(punctual_texels, PUNCTUAL_TEXELS, i, 1u));
+    vec4 c = uintBitsToFloat(DRT_TEXEL(punctual_texels, PUNCTUAL_TEXELS, i, 2u));
+    uvec4 d = DRT_TEXEL(punctual_texels, PUNCTUAL_TEXELS, i, 3u);
     return PunctualLight(uintBitsToFloat(a.xyz), a.w, b.xyz, b.w, c.xyz, c.w, d.x, d.y, d.z,
                          d.w);
 }
 
 MotionTrack track_at(uint i) {
-    uvec4 a = texelFetch(track_texels, int(i));
+    uvec4 a = DRT_TEXEL(track_texels, TRACK_TEXELS, i, 0u);
     return MotionTrack(a.x, a.y, a.z, a.w);
 }
 
 // A key's time alone (the binary search reads only that) and the whole key.
-float key_time(uint i) { return uintBitsToFloat(texelFetch(key_texels, int(4u * i + 3u)).x); }
+float key_time(uint i) { return uintBitsToFloat(DRT_TEXEL(key_texels, KEY_TEXELS, i, 3u).x); }
 MotionKey key_at(uint i) {
-    vec4 r0 = uintBitsToFloat(texelFetch(key_texels, int(4u * i)));
-    vec4 r1 = uintBitsToFloat(texelFetch(key_texels, int(4u * i + 1u)));
-    vec4 r2 = uintBitsToFloat(texelFetch(key_texels, int(4u * i + 2u)));
-    uvec4 t = texelFetch(key_texels, int(4u * i + 3u));
+    vec4 r0 = uintBitsToFloat(DRT_TEXEL(key_texels, KEY_TEXELS, i, 0u));
+    vec4 r1 = uintBitsToFloat(DRT_TEXEL(key_texels, KEY_TEXELS, i, 1u));
+    vec4 r2 = uintBitsToFloat(DRT_TEXEL(key_texels, KEY_TEXELS, i, 2u));
+    uvec4 t = DRT_TEXEL(key_texels, KEY_TEXELS, i, 3u);
     return MotionKey(r0, r1, r2, uintBitsToFloat(t.x), t.y, t.z, t.w);
 }
 
@@ -113,21 +117,25 @@ MotionKey key_at(uint i) {
 // and the traversal has one call site per kind of ray where it can. On a GPU this changes
 // nothing. What it bought on bench_100k is in the README ("Speed").
 
-// Loop iterations this invocation has run, counted by every loop of the kernels: lavapipe
-// ends all loops of an invocation after 65535 in total, so the render kernel stops in time
-// (layout.h, LOOP_BUDGET).
-uint loop_iterations = 0u;
-
-// The same masked runs also happen where no lane counts them: a loop in a branch that no lane
-// takes (a sphere test when every lane tests a triangle, the punctual side of the light loop
-// during an area sample, a shadow ray no lane shoots) still runs once. So the bodies some lane
-// is always in add, up front, an allowance for the loops they hold: one each, inlined copies
-// included, rounded up. They bound lavapipe's count from above (a subgroup whose only live
-// lane is at the image edge must not pass the limit either); overcounting only makes the
-// host dispatch again a little sooner.
-const uint MOTION_SEARCHES = HAS_MOTION ? 2u : 0u;  // motion_at in a triangle's and a sphere's test
-const uint MASKED_LOOPS_TRAVERSE = 3u + MOTION_SEARCHES; // traverse(): its 3 loops, a leaf's tests
-const uint MASKED_LOOPS_LIGHT_SAMPLE = 16u; // pick_light, motion, sampler loops, a shadow ray: 12
-const uint MASKED_LOOPS_BOUNCE = 40u; // one path vertex: two traversals, lobes, direct light: 31
+// lavapipe's loop limit. Mesa 22's gallivm ends every loop of a shader invocation once all of
+// them together have run LP_MAX_TGSI_LOOP_ITERATIONS = 65535 iterations: one counter, shared
+// by the invocation's loops and never reset, decremented at each loop's end test; at zero a
+// loop leaves at its next end test whatever its condition (gallivm's lp_exec_endloop). Past
+// that point every loop runs its body once and stops, so the results are wrong, silently.
+// Rather than count iterations (by hand, in every loop, with allowances for the masked runs of
+// loops no lane enters), the kernels ask after each sample whether the limit has been reached:
+// a probe loop that must run LOOP_PROBE_ITERATIONS times runs once when it has. A sample before
+// which the probe still runs fully was computed entirely before the limit, so it is right; a
+// sample after which it does not is dropped, and the host dispatches the pixel again with a
+// fresh counter. No loop of the kernels needs to know about any of this, so a new loop cannot
+// break it. LOOP_LIMITED is false on GPUs and on drivers without the limit: no probe at all.
+bool loop_limit_reached() {
+    if (!LOOP_LIMITED) return false;
+    uint n = 0u;
+    do {
+        ++n;
+    } while (n < globals.loop_probe);
+    return n < globals.loop_probe;
+}
 
 #endif

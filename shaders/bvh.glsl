@@ -5,6 +5,7 @@
 #ifndef DRT_BVH_GLSL
 #define DRT_BVH_GLSL
 
+#include "bindings.glsl"
 #include "intersect.glsl"
 #include "motion.glsl"
 #include "sampling.glsl"
@@ -58,14 +59,13 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
-    loop_iterations += MASKED_LOOPS_TRAVERSE; // when every lane returns before the loops
     // The empty tree's root has an inverted box, which the slab test would take for an
     // infinite one: nothing to hit.
     if (globals.num_triangles + globals.num_spheres == 0u) return false;
     RayShear sh = make_shear(ray.dir);
     vec3 inv_dir = safe_inverse(ray.dir);
     BvhNode root = node_at(0u);
-    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, t_max) == 1e30) return false;
+    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, t_max) == BOX_MISSED) return false;
 
     // "While-while" (Aila & Laine 2009): descend through inner nodes until the ray stands at a
     // leaf, then test the leaf. On SIMD hardware and on lavapipe, whose lanes run both sides of
@@ -78,11 +78,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     uint sp = 0u;
     uint ref = node_ref(root);
     do {
-        loop_iterations++;
-        loop_iterations++; // the masked run when no lane is at an inner node
-        loop_iterations += MOTION_SEARCHES; // those of the leaf loop's masked run
         if ((ref & NODE_REF_COUNT_MASK) == 0u) do {
-            loop_iterations++;
             uint first = ref >> NODE_REF_COUNT_BITS;
             BvhNode n0 = node_at(first);
             BvhNode n1 = node_at(first + 1u);
@@ -98,22 +94,19 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 r0 = r1;
                 r1 = tr;
             }
-            if (d0 == 1e30) {
+            if (d0 == BOX_MISSED) {
                 ref = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u; // pop (the read stays in bounds)
                 sp = max(sp, 1u) - 1u;
             } else {
                 ref = r0;
-                if (d1 != 1e30) stack[sp++] = r1;
+                if (d1 != BOX_MISSED) stack[sp++] = r1;
             }
         } while ((ref & NODE_REF_COUNT_MASK) == 0u && ref != 0u);
         uint first = ref >> NODE_REF_COUNT_BITS;
         uint count = ref & NODE_REF_COUNT_MASK; // 0 when nothing is left
-        loop_iterations++; // the masked run when no lane is at a leaf
         if (count > 0u) {
             uint i = 0u;
             do {
-                loop_iterations++;
-                loop_iterations += MOTION_SEARCHES; // the primitive kind no lane tests
                 if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
                     any_hit)
                     return true;

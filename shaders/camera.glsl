@@ -5,6 +5,7 @@
 #ifndef DRT_CAMERA_GLSL
 #define DRT_CAMERA_GLSL
 
+#include "bindings.glsl"
 #include "intersect.glsl"
 #include "motion.glsl"
 #include "sampling.glsl"
@@ -37,6 +38,16 @@ Ray camera_ray(vec2 film, vec2 lens_u, float time) {
         ray.dir = normalize(d);
     }
     return ray;
+}
+
+// The primary ray of one camera sample at film position `film`: the lens point and the time
+// come from the sample's next dimensions, when the scene has a lens and motion. Both render
+// kernels draw their camera rays through here, so they consume dimensions alike.
+Ray camera_sample(vec2 film, inout Sampler s) {
+    vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
+    float time = globals.shutter_open;
+    if (HAS_MOTION) time = mix(globals.shutter_open, globals.shutter_close, next_1d(s));
+    return camera_ray(film, lens, time);
 }
 
 #endif

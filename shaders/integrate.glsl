@@ -7,6 +7,7 @@
 #ifndef DRT_INTEGRATE_GLSL
 #define DRT_INTEGRATE_GLSL
 
+#include "bindings.glsl"
 #include "bvh.glsl"
 #include "lights.glsl"
 #include "materials.glsl"
@@ -61,13 +62,13 @@ float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
 // The shadow ray from the offset origin to the point `dist` along `dir` from p, stopping just
 // short of it. Aiming from the ray's real origin matters: the offset grows with |p| (far from
 // the origin it is a good fraction of a unit), and a ray from there that kept p's distance
-// would reach the light's own surface and call it an occluder. dist 1e30: a direction only.
+// would reach the light's own surface and call it an occluder. dist FAR: a direction only.
 bool shadowed(vec3 origin, vec3 p, LightSample ls, float time, uint from) {
     // One call of the traversal for both cases: on lavapipe every call site runs its loops.
     vec3 dir = ls.dir;
-    float t_max = 1e30;
+    float t_max = FAR;
     uint to = NONE;
-    if (ls.dist < 1e30) {
+    if (ls.dist < FAR) {
         vec3 v = (p + ls.dir * ls.dist) - origin;
         float d = length(v);
         if (!(d > 0.0)) return false;
@@ -146,12 +147,9 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
     // shadow ray call site, tested at the bottom (bindings.glsl, "Loops on lavapipe").
     uint area = HAS_AREA_LIGHTS && globals.num_lights > 0u ? LIGHT_SAMPLES : 0u;
     uint count = area + (HAS_PUNCTUAL_LIGHTS ? globals.num_punctual : 0u);
-    loop_iterations++; // the masked run when no lane has a light to sample
     if (count > 0u) {
         uint k = 0u;
         do {
-            loop_iterations++;
-            loop_iterations += MASKED_LOOPS_LIGHT_SAMPLE; // bindings.glsl
             LightSample ls;
             if (k < area) ls = sample_area_light(p, time, s);
             else ls = sample_punctual(k - area, p, time);
@@ -180,13 +178,10 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
     float prev_pdf = 0.0; // solid-angle pdf of the diffuse direction that led here
     vec3 prev_p = ray.origin;
     uint from = NONE; // the primitive the ray leaves
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint depth = 0u;; ++depth) {
-        loop_iterations++;
-        loop_iterations += MASKED_LOOPS_BOUNCE; // bindings.glsl
         Hit hit;
         rays++;
-        if (!trace_closest(ray, 0.0, 1e30, from, hit)) {
+        if (!trace_closest(ray, 0.0, FAR, from, hit)) {
             L += beta * globals.background.rgb;
             break;
         }

@@ -7,6 +7,11 @@
 #ifndef DRT_INTERSECT_GLSL
 #define DRT_INTERSECT_GLSL
 
+// Two sentinels, kept apart although equal: a distance beyond any scene (an unbounded ray's
+// t_max, a directional light's distance) and the entry t that intersect_box returns for a miss.
+const float FAR = 1e30;
+const float BOX_MISSED = 1e30;
+
 struct Ray {
     vec3 origin;
     vec3 dir; // unit length
@@ -97,7 +102,7 @@ bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min
 // Slab test (Kay & Kajiya) made conservative: t_far grows by 1 + 2 gamma(3) (Ize, "Robust BVH
 // Ray Traversal", JCGT 2013) so that rounding never culls a box whose contents the watertight
 // triangle test would hit, e.g. a ray through the shared edge of two leaves' triangles.
-// inv_dir has no zero-division NaNs (see safe_inverse). Returns the entry t, or 1e30.
+// inv_dir has no zero-division NaNs (see safe_inverse). Returns the entry t, or BOX_MISSED.
 float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
     vec3 t0 = (lo - org) * inv_dir;
     vec3 t1 = (hi - org) * inv_dir;
@@ -105,7 +110,7 @@ float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
     vec3 tf = max(t0, t1);
     float t_near = max(max(tn.x, tn.y), max(tn.z, 0.0));
     float t_far = min(min(tf.x, tf.y), tf.z) * 1.0000004;
-    return t_near <= min(t_far, t_max) ? t_near : 1e30;
+    return t_near <= min(t_far, t_max) ? t_near : BOX_MISSED;
 }
 
 // 1/d with zero components replaced by a huge finite value of the right sign, so that

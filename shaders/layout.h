@@ -10,6 +10,7 @@
 #define DRT_LAYOUT_H
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
 namespace drt::gpu {
@@ -17,8 +18,10 @@ using uint = uint32_t;
 using vec3 = glm::vec3;
 using vec4 = glm::vec4;
 #define DRT_CONST inline constexpr
+#define DRT_FUNCTION inline constexpr
 #else
 #define DRT_CONST const
+#define DRT_FUNCTION
 #endif
 
 // ---- Descriptor bindings (set 0) -------------------------------------------------------------
@@ -55,13 +58,15 @@ DRT_CONST uint FEATURE_GLASS = 1u << 4;
 DRT_CONST uint FEATURE_THIN_LENS = 1u << 5;
 DRT_CONST uint FEATURE_MOTION = 1u << 6;
 DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
+DRT_CONST uint FEATURE_COUNT = 8; // bits in use (host/render/features.cpp names each)
 
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
 DRT_CONST uint SPEC_SAMPLER = 1;
 DRT_CONST uint SPEC_LIGHT_SAMPLES = 2; // area-light samples per diffuse hit; 0: BSDF sampling only
-DRT_CONST uint SPEC_LOOP_BUDGETED = 3; // 1 on lavapipe (CPU devices): see LOOP_BUDGET
-DRT_CONST uint SPEC_ADAPTIVE_KERNEL = 4; // adaptive.comp only: the ADAPTIVE_* mode it runs
+DRT_CONST uint SPEC_LOOP_LIMITED = 3; // 1 where loops stop after a fixed count (lavapipe)
+DRT_CONST uint SPEC_RENDER_COUNT = 4;  // the constants both render kernels take
+DRT_CONST uint SPEC_ADAPTIVE_KERNEL = SPEC_RENDER_COUNT; // adaptive.comp: its ADAPTIVE_* mode
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
 DRT_CONST uint SAMPLER_RANDOM = 0;
@@ -80,18 +85,19 @@ DRT_CONST uint BVH_STACK_SIZE = 64;
 // Sentinel for "no light" / "no node".
 DRT_CONST uint NONE = 0xffffffffu;
 
-// Ray counters in the STATS buffer.
+// Counters in the STATS buffer, zeroed before every dispatch round.
 DRT_CONST uint STAT_PRIMARY_RAYS = 0;
-DRT_CONST uint STAT_TOTAL_RAYS = 1;
-DRT_CONST uint STAT_LOOP_ITERATIONS = 2; // lavapipe: the costliest sample's loop count
-DRT_CONST uint STAT_PIXELS_BEHIND = 3;   // pixels that stopped short of the dispatch's samples
-DRT_CONST uint STAT_COUNT = 4;
+DRT_CONST uint STAT_TOTAL_RAYS = 1;     // every ray traced, shadow rays included
+DRT_CONST uint STAT_PIXELS_BEHIND = 2;  // pixels the loop limit stopped short of their samples
+DRT_CONST uint STAT_PIXELS_STUCK = 3;   // ... before they finished a single one
+DRT_CONST uint STAT_SAMPLES_CUT = 4;    // samples kept although the loop limit cut them short
+DRT_CONST uint STAT_COUNT = 5;
 
-// The loop budget of one kernel invocation on lavapipe, which stops all loops of an invocation
-// after 65535 iterations in total (see host/render.cpp): a subgroup starts another sample only
-// while its lanes' summed loop counts plus twice its costliest sample stay below this. Every
-// loop in the kernels counts its iterations in loop_iterations (bindings.glsl).
-DRT_CONST uint LOOP_BUDGET = 60000;
+// Iterations of the loop that probes lavapipe's loop limit (bindings.glsl, "lavapipe's loop
+// limit"): once the limit is reached every loop runs one iteration, so a probe that runs
+// fewer than this has found it. Passed in SceneGlobals.loop_probe, so the compiler cannot
+// count the loop's iterations and remove it.
+DRT_CONST uint LOOP_PROBE_ITERATIONS = 2;
 
 // ---- Geometry ---------------------------------------------------------------------------------
 
@@ -235,7 +241,7 @@ struct SceneGlobals {
     uint strata_y;
     uint seed;
     uint camera_motion; // MotionTrack of the camera's node, NONE when it does not move
-    uint pad1;
+    uint loop_probe;    // LOOP_PROBE_ITERATIONS
     uint pad2;
 };
 
@@ -245,7 +251,15 @@ struct DispatchParams {
     uint tile_y;
     uint sample_start;
     uint sample_count;
+    uint keep_cut; // 1: keep a pixel's first sample even if the loop limit cuts it short
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
+
+// The accumulation buffer (BINDING_ACCUM): per pixel a vec4 (sum rgb, sample count) and a vec4
+// Kahan compensation.
+DRT_CONST uint ACCUM_VEC4S_PER_PIXEL = 2;
 
 // ---- The adaptive sampler (shaders/adaptive.comp, host/adaptive.cpp) ----------------------------
 // Its kernel binds the render set plus these: the lattice of one band of rows (rgb as 3 floats
@@ -263,6 +277,13 @@ DRT_CONST uint ADAPTIVE_BINDING_LIST = BINDING_COUNT + 2u;    // uint[12 + 1.5 p
 DRT_CONST uint ADAPTIVE_BINDING_SCRATCH = BINDING_COUNT + 3u; // vec4[pixels]
 DRT_CONST uint ADAPTIVE_BINDING_COUNT = BINDING_COUNT + 4u;
 DRT_CONST uint ADAPTIVE_LIST_ITEMS = 12;
+// Where cells list r (0 or 1) keeps its count (its decide dispatch in the next three uints),
+// where its cells start, and the list buffer's length in uints, for a band of `capacity` points.
+DRT_FUNCTION uint adaptive_cells_count(uint r) { return 4u + 4u * r; }
+DRT_FUNCTION uint adaptive_cells_start(uint r, uint capacity) {
+    return ADAPTIVE_LIST_ITEMS + capacity + r * (capacity / 4u);
+}
+DRT_FUNCTION uint adaptive_list_length(uint capacity) { return adaptive_cells_start(2u, capacity); }
 
 DRT_CONST uint ADAPTIVE_POINT_NONE = 0;    // not needed (yet)
 DRT_CONST uint ADAPTIVE_POINT_CLAIMED = 1; // needed, on the list, not traced yet
@@ -327,7 +348,57 @@ struct DisplayParams {
     uint pad0;
 };
 
+// ---- Texel strides ------------------------------------------------------------------------------
+// The records read through texel buffers, in 16-byte texels each (bindings.glsl's readers).
+DRT_CONST uint NODE_TEXELS = 2;
+DRT_CONST uint TRIANGLE_TEXELS = 3;
+DRT_CONST uint NORMALS_TEXELS = 3;
+DRT_CONST uint SPHERE_TEXELS = 2;
+DRT_CONST uint MATERIAL_TEXELS = 4;
+DRT_CONST uint AREA_LIGHT_TEXELS = 1;
+DRT_CONST uint PUNCTUAL_TEXELS = 4;
+DRT_CONST uint TRACK_TEXELS = 1;
+DRT_CONST uint KEY_TEXELS = 4;
+
 #ifdef __cplusplus
+static_assert(sizeof(BvhNode) == 16 * NODE_TEXELS);
+static_assert(sizeof(Triangle) == 16 * TRIANGLE_TEXELS);
+static_assert(sizeof(TriangleNormals) == 16 * NORMALS_TEXELS);
+static_assert(sizeof(Sphere) == 16 * SPHERE_TEXELS);
+static_assert(sizeof(Material) == 16 * MATERIAL_TEXELS);
+static_assert(sizeof(AreaLight) == 16 * AREA_LIGHT_TEXELS);
+static_assert(sizeof(PunctualLight) == 16 * PUNCTUAL_TEXELS);
+static_assert(sizeof(MotionTrack) == 16 * TRACK_TEXELS);
+static_assert(sizeof(MotionKey) == 16 * KEY_TEXELS);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_SHADING_NORMALS >> (FEATURE_COUNT - 1)) == 1u);
+// Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
+#define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
+DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);
+DRT_AT(BvhNode, count, 28);
+DRT_AT(Triangle, p0, 0); DRT_AT(Triangle, material, 12); DRT_AT(Triangle, p1, 16);
+DRT_AT(Triangle, light, 28); DRT_AT(Triangle, p2, 32); DRT_AT(Triangle, motion, 44);
+DRT_AT(TriangleNormals, n0, 0); DRT_AT(TriangleNormals, n1, 16); DRT_AT(TriangleNormals, n2, 32);
+DRT_AT(Sphere, center, 0); DRT_AT(Sphere, radius, 12); DRT_AT(Sphere, material, 16);
+DRT_AT(Sphere, light, 20); DRT_AT(Sphere, motion, 24);
+DRT_AT(Material, base_color, 0); DRT_AT(Material, emission, 16); DRT_AT(Material, metallic, 32);
+DRT_AT(Material, roughness, 36); DRT_AT(Material, transmission, 40); DRT_AT(Material, ior, 44);
+DRT_AT(Material, flags, 48);
+DRT_AT(AreaLight, kind, 0); DRT_AT(AreaLight, prim, 4); DRT_AT(AreaLight, pick_probability, 8);
+DRT_AT(AreaLight, cdf, 12);
+DRT_AT(PunctualLight, position, 0); DRT_AT(PunctualLight, kind, 12);
+DRT_AT(PunctualLight, direction, 16); DRT_AT(PunctualLight, cos_outer, 28);
+DRT_AT(PunctualLight, intensity, 32); DRT_AT(PunctualLight, cos_inner, 44);
+DRT_AT(PunctualLight, motion, 48);
+DRT_AT(MotionKey, row0, 0); DRT_AT(MotionKey, row1, 16); DRT_AT(MotionKey, row2, 32);
+DRT_AT(MotionKey, time, 48);
+DRT_AT(MotionTrack, first, 0); DRT_AT(MotionTrack, count, 4);
+DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
+DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
+DRT_AT(SceneGlobals, strata, 132); DRT_AT(SceneGlobals, loop_probe, 152);
+DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
+DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);
+DRT_AT(DisplayParams, scale, 8); DRT_AT(DisplayParams, preview_divisor, 24);
+#undef DRT_AT
 static_assert(sizeof(DisplayParams) == 32);
 static_assert(sizeof(BvhNode) == 32);
 static_assert(sizeof(Triangle) == 48);
@@ -339,7 +410,7 @@ static_assert(sizeof(PunctualLight) == 64);
 static_assert(sizeof(MotionKey) == 64);
 static_assert(sizeof(MotionTrack) == 16);
 static_assert(sizeof(SceneGlobals) % 16 == 0);
-static_assert(sizeof(DispatchParams) == 16);
+static_assert(sizeof(DispatchParams) == 32);
 static_assert(sizeof(AdaptiveParams) == 64);
 } // namespace drt::gpu
 #endif

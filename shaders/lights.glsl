@@ -6,12 +6,14 @@
 #ifndef DRT_LIGHTS_GLSL
 #define DRT_LIGHTS_GLSL
 
+#include "bindings.glsl"
+#include "intersect.glsl"
 #include "motion.glsl"
 #include "sampling.glsl"
 
 struct LightSample {
     vec3 dir;       // from the shading point towards the light, unit
-    float dist;     // to the sampled point (1e30 for directional lights)
+    float dist;     // to the sampled point (FAR for directional lights)
     vec3 radiance;  // emitted radiance (area) or irradiance-at-unit-cosine (punctual)
     float pdf;      // solid-angle pdf including the pick; 0 marks a delta (punctual) light
     uint prim;      // the emitting primitive (BVH primitive id), NONE for punctual lights
@@ -21,9 +23,7 @@ struct LightSample {
 uint pick_light(float u) {
     uint lo = 0u;
     uint hi = globals.num_lights - 1u;
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (lo < hi) {
-        loop_iterations++;
         uint mid = (lo + hi) / 2u;
         if (u < light_at(mid).cdf) hi = mid;
         else lo = mid + 1u;
@@ -142,7 +142,7 @@ LightSample sample_punctual(uint i, vec3 p, float time) {
     ls.pdf = 0.0;
     if (l.kind == PUNCTUAL_DIRECTIONAL) {
         ls.dir = -l.direction;
-        ls.dist = 1e30;
+        ls.dist = FAR;
         ls.radiance = l.intensity;
         return ls;
     }

@@ -14,6 +14,7 @@
 #ifndef DRT_MATERIALS_GLSL
 #define DRT_MATERIALS_GLSL
 
+#include "bindings.glsl"
 #include "sampling.glsl"
 
 // Unpolarised Fresnel reflectance of a dielectric interface, n_i on the incident side, n_t

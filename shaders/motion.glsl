@@ -7,6 +7,8 @@
 #ifndef DRT_MOTION_GLSL
 #define DRT_MOTION_GLSL
 
+#include "bindings.glsl"
+
 struct Affine {
     vec4 row0;
     vec4 row1;
@@ -26,9 +28,7 @@ Affine motion_at(uint track, float time) {
         MotionKey k = key_at(hi);
         return Affine(k.row0, k.row1, k.row2);
     }
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     while (hi - lo > 1u) { // invariant: key[lo].time <= time < key[hi].time
-        loop_iterations++;
         uint mid = (lo + hi) / 2u;
         if (key_time(mid) <= time) lo = mid;
         else hi = mid;

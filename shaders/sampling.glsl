@@ -16,13 +16,14 @@
 #ifndef DRT_SAMPLING_GLSL
 #define DRT_SAMPLING_GLSL
 
+#include "bindings.glsl"
 #include "rng.glsl"
 
 #ifndef PI
 #define PI 3.14159265358979323846
 #endif
 
-// The including file defines SAMPLER (a specialization constant, one of SAMPLER_*).
+// SAMPLER (bindings.glsl) is a specialization constant, one of SAMPLER_*.
 struct Sampler {
     uint pixel;    // linear pixel index
     uint index;    // sample index s within the pixel
@@ -47,9 +48,7 @@ uint permute(uint i, uint l, uint p) {
     w |= w >> 4u;
     w |= w >> 8u;
     w |= w >> 16u;
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     do {
-        loop_iterations++;
         i ^= p;
         i *= 0xe170893du;
         i ^= p >> 16u;
@@ -104,9 +103,7 @@ vec2 regular_2d(Sampler s) {
 uint sobol_dim1(uint index) {
     uint v = 1u << 31u;
     uint result = 0u;
-    loop_iterations++; // entering: lavapipe counts a loop's final, exiting test too
     for (uint i = index; i != 0u; i >>= 1u) {
-        loop_iterations++;
         if ((i & 1u) != 0u) result ^= v;
         v ^= v >> 1u;
     }

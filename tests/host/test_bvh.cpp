@@ -1,6 +1,6 @@
 // test_bvh.cpp — structural invariants of build_bvh (both split methods, ordinary and degenerate
 // inputs), the depth guard, SAH versus median cost, and sah_cost() against hand arithmetic.
-#include "bvh.h"
+#include "render/bvh.h"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // runs them on the test context (validation on).
 #pragma once
 
-#include "image_io.h"
-#include "render.h"
+#include "image/image_io.h"
+#include "render/renderer.h"
 #include "shaders/harness.h"
 
 #include <algorithm>
@@ -15,12 +15,11 @@ namespace drt::test {
 
 inline Image render(const Scene& scene, RenderSettings settings, uint32_t frames = 1) {
     FlatScene flat = flatten(scene);
-    Renderer r(context(), flat, make_globals(scene, flat, settings), settings.sampler,
-               settings.light_samples);
-    for (uint32_t f = 0; f < frames; ++f) r.render(settings.spp / frames);
-    EXPECT_EQ(r.samples_done(), settings.spp);
+    std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, settings);
+    for (uint32_t f = 0; f < frames; ++f) r->render(settings.spp / frames);
+    EXPECT_EQ(r->samples_done(), settings.spp);
     EXPECT_EQ(vk::Context::validation_messages(), 0);
-    return Image{settings.width, settings.height, r.image()};
+    return Image{settings.width, settings.height, r->image()};
 }
 
 inline glm::vec3 pixel(const Image& im, uint32_t x, uint32_t y) {

@@ -5,8 +5,8 @@
 // exactly 0 or 1 and the expected values are exact.
 #include "images/helpers.h"
 
-#include "adaptive.h"
-#include "options.h"
+#include "render/adaptive.h"
+#include "app/options.h"
 #include "scene/gltf.h"
 
 #include <cmath>
@@ -47,13 +47,13 @@ Result render_adaptive(const Scene& scene, float threshold, uint32_t depth, uint
     rs.spp = passes;
     rs.max_bounces = 0;
     rs.sampler = gpu::SAMPLER_ADAPTIVE;
+    rs.adaptive = AdaptiveSettings{threshold, depth, band_points};
     FlatScene flat = flatten(scene);
-    Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples,
-               AdaptiveSettings{threshold, depth, band_points});
-    r.render(passes);
-    EXPECT_EQ(r.samples_done(), passes);
+    std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
+    r->render(passes);
+    EXPECT_EQ(r->samples_done(), passes);
     EXPECT_EQ(vk::Context::validation_messages(), 0);
-    return {Image{width, height, r.image()}, r.primary_rays(), r.total_rays()};
+    return {Image{width, height, r->image()}, r->primary_rays(), r->total_rays()};
 }
 
 TEST(Adaptive, Threshold3TracesOnlyThePixelCorners) {
@@ -133,9 +133,11 @@ TEST(Adaptive, ShiftedPassesConvergeToTheTrueCoverage) {
     rs.height = H;
     rs.spp = 64;
     rs.max_bounces = 0;
+    rs.sampler = gpu::SAMPLER_ADAPTIVE;
+    rs.adaptive = AdaptiveSettings{0.3f, 3, 0};
     FlatScene flat = flatten(s);
-    Renderer r(context(), flat, make_globals(s, flat, rs), gpu::SAMPLER_ADAPTIVE, 1,
-               AdaptiveSettings{0.3f, 3, 0});
+    std::unique_ptr<Renderer> made = make_renderer(context(), s, flat, rs);
+    Renderer& r = *made;
     const double h = 1.0 / 8;
     double sum = 0;
     for (uint32_t n : {1u, 2u, 5u, 64u}) {
@@ -192,7 +194,8 @@ TEST(Adaptive, DefaultSceneIsFinite) {
     rs.spp = 2;
     rs.sampler = gpu::SAMPLER_ADAPTIVE;
     FlatScene flat = flatten(scene);
-    Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples);
+    std::unique_ptr<Renderer> made = make_renderer(context(), scene, flat, rs);
+    Renderer& r = *made;
     r.render(rs.spp);
     Image im{rs.width, rs.height, r.image()};
     expect_finite(im);

@@ -1,7 +1,7 @@
 // CLI tests: build/drt as a user runs it. Every valid sample file renders (validation on, exit
 // 0, an EXR of the right size); every invalid one, bad option and missing file is refused with
 // exit code != 0, exactly one line on stderr, and no EXR left under the requested name.
-#include "image_io.h"
+#include "image/image_io.h"
 
 #include <cmath>
 #include <cstdio>

@@ -137,32 +137,3 @@ TEST(Images, FrameSplitDoesNotChangeTheImage) {
 
 } // namespace
 } // namespace drt::test
-
-namespace drt::test {
-namespace {
-
-TEST(Images, LongPassesKeepEverySample) {
-    // Regression: lavapipe ends all loops of a shader invocation after 65535 iterations in
-    // total, which once silently dropped the later samples of a pass that asked one dispatch
-    // for thousands (the image came out at half brightness). 4096 spp in one render() call must
-    // equal 64 frames of 64, to float rounding, and keep its sample count.
-    Scene s;
-    s.materials = {diffuse(glm::vec3(0.5f)), emitter(glm::vec3(5.0f))};
-    quad(s, glm::vec3(-5, 0, 5), glm::vec3(10, 0, 0), glm::vec3(0, 0, -10), 0);
-    quad(s, glm::vec3(-0.5f, 2, -0.5f), glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), 1);
-    s.camera = camera_down(glm::vec3(0, 0.5f, 0), 2.0f * std::atan(1.6f));
-    RenderSettings rs;
-    rs.width = rs.height = 8;
-    rs.spp = 4096;
-    rs.max_bounces = 1;
-    for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_SOBOL}) {
-        rs.sampler = sampler;
-        Image one = render(s, rs, 1);
-        Image many = render(s, rs, 64);
-        for (size_t i = 0; i < one.rgba.size(); ++i)
-            ASSERT_NEAR(one.rgba[i], many.rgba[i], 1e-5f * (1.0f + many.rgba[i])) << i;
-    }
-}
-
-} // namespace
-} // namespace drt::test

@@ -571,10 +571,10 @@ TEST(Stability, UnevenFrameSplitsGiveTheSameImage) {
     rs.spp = 24;
     FlatScene flat = flatten(scene);
     auto run = [&](std::vector<uint32_t> parts) {
-        Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples);
-        for (uint32_t k : parts) r.render(k);
-        EXPECT_EQ(r.samples_done(), 24u);
-        return r.image();
+        std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
+        for (uint32_t k : parts) r->render(k);
+        EXPECT_EQ(r->samples_done(), 24u);
+        return r->image();
     };
     std::vector<float> one = run({24}), many = run(std::vector<uint32_t>(24, 1)),
                        uneven = run({5, 11, 8});
@@ -629,7 +629,8 @@ TEST(Stability, BvhSplitChangesSpeedNotTheImage) {
         BvhOptions opt;
         opt.split = split;
         FlatScene flat = flatten(scene, opt);
-        Renderer r(context(), flat, make_globals(scene, flat, rs), rs.sampler, rs.light_samples);
+        std::unique_ptr<Renderer> made = make_renderer(context(), scene, flat, rs);
+        Renderer& r = *made;
         r.render(1); // warm-up: lavapipe may compile the kernel at its first dispatch
         r.reset();
         r.render(rs.spp);

@@ -2,7 +2,7 @@
 // on the Vulkan device, validation on. Scripted screenshots match `drt render --png`; the real
 // window, grabbed with xwd, matches too; xdotool input restarts and changes the image; resizing
 // keeps it running; without a display drt view refuses with one line.
-#include "image_io.h"
+#include "image/image_io.h"
 
 #include <algorithm>
 #include <chrono>

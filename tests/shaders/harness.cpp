@@ -22,6 +22,7 @@ std::vector<uint8_t> run_kernel(const KernelRun& run) {
     g.num_lights = static_cast<uint32_t>(scene.lights.size());
     g.num_punctual = static_cast<uint32_t>(scene.punctual.size());
     if (g.strata == 0) g.strata = g.strata_x = g.strata_y = 1;
+    g.loop_probe = gpu::LOOP_PROBE_ITERATIONS;
 
     std::vector<vk::Buffer> buffers = upload_scene(ctx, scene, g);
     vk::Buffer cases(ctx, run.cases_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "test cases");
@@ -32,7 +33,7 @@ std::vector<uint8_t> run_kernel(const KernelRun& run) {
     bindings.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     bindings.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     std::vector<uint32_t> spec = run.specialization;
-    if (spec.empty()) spec = {scene.features, gpu::SAMPLER_RANDOM};
+    if (spec.empty()) spec = {scene_features(scene, g), gpu::SAMPLER_RANDOM};
     vk::ComputePipeline pipeline(ctx, run.spirv, bindings, sizeof(uint32_t), spec);
     for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline.bind_buffer(i, buffers[i]);
     pipeline.bind_buffer(gpu::BINDING_COUNT, cases);

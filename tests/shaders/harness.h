@@ -5,7 +5,9 @@
 // on; every test checks that no validation message appeared.
 #pragma once
 
-#include "render.h"
+#include "render/bindings.h"
+#include "render/features.h"
+#include "render/renderer.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
 

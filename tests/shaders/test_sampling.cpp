@@ -3,6 +3,7 @@
 // also over several epochs and in every dimension), the regular grid, and the (0,2)-net
 // property of the Owen-scrambled Sobol points.
 #include "harness.h"
+#include "render/sampler.h"
 #include "test_layout.h"
 
 #include "sampling_spv.h"

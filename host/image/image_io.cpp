@@ -1,5 +1,5 @@
 // image_io.cpp — OpenEXR (Imf::OutputFile with FLOAT channels) and PNG through stb.
-#include "image_io.h"
+#include "image/image_io.h"
 
 #include "error.h"
 

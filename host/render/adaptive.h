@@ -7,6 +7,7 @@
 #include "layout.h"
 #include "vk/buffer.h"
 #include "vk/pipeline.h"
+#include "vk/timer.h"
 
 #include <glm/glm.hpp>
 
@@ -28,8 +29,8 @@ struct AdaptiveSettings {
 struct AdaptiveStats {
     uint64_t primary_rays = 0; // lattice points traced
     uint64_t total_rays = 0;   // every ray, secondary and shadow rays included
-    uint32_t max_loop_iterations = 0;
-    double seconds = 0.0;
+    uint64_t cut_samples = 0; // points the loop limit cut short (bindings.glsl)
+    double seconds = 0.0;     // device time (timestamps; host time where there are none)
 };
 
 class AdaptiveSampler {
@@ -54,7 +55,6 @@ class AdaptiveSampler {
 
   private:
     void dispatch(VkCommandBuffer cmd, gpu::AdaptiveParams p, uint32_t count);
-    double submit(VkCommandBuffer cmd);
     vk::Context& ctx_;
     std::vector<vk::Buffer>& render_;
     AdaptiveSettings settings_;
@@ -66,6 +66,7 @@ class AdaptiveSampler {
     // ADAPTIVE_TRACE_COARSE, so ADAPTIVE_TRACE_LIST's entry stays empty.
     std::array<std::unique_ptr<vk::ComputePipeline>, gpu::ADAPTIVE_ARGS + 1> pipelines_;
     vk::ComputePipeline& pipeline(uint32_t mode);
+    vk::GpuTimer timer_;
 };
 
 } // namespace drt

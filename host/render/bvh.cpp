@@ -2,7 +2,7 @@
 // construction of SAH-based bounding volume hierarchies"), an object-median baseline, a depth
 // guard that keeps every tree within the GPU traversal stack, and the SAH cost of a built tree.
 // Nodes are written depth-first into the 32-byte layout of shaders/layout.h.
-#include "bvh.h"
+#include "render/bvh.h"
 
 #include <algorithm>
 #include <array>

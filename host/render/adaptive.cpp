@@ -4,11 +4,11 @@
 // level decides which cells subdivide and traces the points they claimed, then adds its cells
 // to the pixels they cover. The band's last lattice row is copied to the next band's first, so
 // a point on a band boundary is traced once. docs/adaptive.md has the whole design.
-#include "adaptive.h"
+#include "render/adaptive.h"
 
 #include "adaptive_spv.h"
-#include "render.h"
 #include "error.h"
+#include "render/bindings.h"
 
 #include <algorithm>
 #include <chrono>
@@ -46,7 +46,8 @@ static std::string mib(uint64_t bytes) {
 AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& render_buffers,
                                  uint32_t features, uint32_t light_samples, uint32_t width,
                                  uint32_t height, const AdaptiveSettings& settings)
-    : ctx_(ctx), render_(render_buffers), settings_(settings), width_(width), height_(height) {
+    : ctx_(ctx), render_(render_buffers), settings_(settings), width_(width), height_(height),
+      timer_(ctx) {
     if (settings.depth > gpu::ADAPTIVE_MAX_DEPTH)
         throw Error("--adaptive-depth wants a whole number in [0, " +
                     std::to_string(gpu::ADAPTIVE_MAX_DEPTH) + "], got " +
@@ -75,7 +76,7 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     color_ = vk::Buffer(ctx, band_points_ * 12, usage, "adaptive lattice colours");
     state_ = vk::Buffer(ctx, band_points_ * 4, usage, "adaptive lattice states");
-    list_ = vk::Buffer(ctx, (gpu::ADAPTIVE_LIST_ITEMS + band_points_ + 2 * (band_points_ / 4)) * 4,
+    list_ = vk::Buffer(ctx, uint64_t(gpu::adaptive_list_length(uint32_t(band_points_))) * 4,
                        usage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, "adaptive trace list");
     scratch_ = vk::Buffer(ctx, pixels * 16, usage, "adaptive pixel estimates");
     scratch_.fill_zero();
@@ -136,11 +137,6 @@ void AdaptiveSampler::dispatch(VkCommandBuffer cmd, gpu::AdaptiveParams p, uint3
     }
 }
 
-double AdaptiveSampler::submit(VkCommandBuffer cmd) {
-    auto t0 = std::chrono::steady_clock::now();
-    ctx_.submit_and_wait(cmd);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
     AdaptiveStats st;
@@ -169,6 +165,7 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         const VkDeviceSize lattice_rows = VkDeviceSize(S) * p.band_rows + 1;
         VkCommandBuffer cmd = ctx_.begin_commands();
         vkCmdFillBuffer(cmd, stats.handle(), 0, VK_WHOLE_SIZE, 0);
+        timer_.begin(cmd);
         if (r0 == 0) {
             vkCmdFillBuffer(cmd, state_.handle(), 0, 4 * row * lattice_rows, 0);
         } else {
@@ -188,7 +185,7 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         // the claims and the next decide from the subdivided cells, on the device; trace.
         const uint32_t levels = settings_.threshold >= 3.0f ? 0 : settings_.depth;
         for (uint32_t level = 0; level < levels; ++level) {
-            const uint32_t cells = 4 + 4 * (level & 1); // this level's list of subdivided cells
+            const uint32_t cells = gpu::adaptive_cells_count(level & 1); // this level's list
             barrier(cmd);
             vkCmdFillBuffer(cmd, list_.handle(), 0, 4, 0);
             vkCmdFillBuffer(cmd, list_.handle(), 4 * cells, 4, 0);
@@ -200,8 +197,8 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
             } else {
                 p.first = 0;
                 p.count = UINT32_MAX; // the kernel reads the count from the list
-                pipeline(p.mode).dispatch_indirect(cmd, &p, list_,
-                                                   4 * (4 + 4 * ((level - 1) & 1) + 1));
+                pipeline(p.mode).dispatch_indirect(
+                    cmd, &p, list_, 4 * (gpu::adaptive_cells_count((level - 1) & 1) + 1));
             }
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_ARGS;
@@ -226,12 +223,13 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
             dispatch(cmd, p, width_ * height_);
         }
         barrier(cmd);
-        st.seconds += submit(cmd);
+        timer_.end(cmd);
+        st.seconds += timer_.submit_and_wait(cmd);
         uint32_t c[gpu::STAT_COUNT];
         stats.download(c, sizeof(c));
         st.primary_rays += c[gpu::STAT_PRIMARY_RAYS];
         st.total_rays += c[gpu::STAT_TOTAL_RAYS];
-        st.max_loop_iterations = std::max(st.max_loop_iterations, c[gpu::STAT_LOOP_ITERATIONS]);
+        st.cut_samples += c[gpu::STAT_SAMPLES_CUT];
         previous_rows = p.band_rows;
     }
     return st;

@@ -1,5 +1,5 @@
 // options.cpp — argument parsing by hand: a dozen options do not need a framework.
-#include "options.h"
+#include "app/options.h"
 
 #include "layout.h"
 #include "error.h"

@@ -1,11 +1,12 @@
 // cli.cpp — what each command does, from options to files: load, flatten, render, write.
-#include "cli.h"
+#include "app/cli.h"
 
-#include "image_io.h"
-#include "render.h"
-#include "scene/gltf.h"
-#include "stats.h"
-#include "viewer.h"
+#include "app/setup.h"
+#include "app/stats.h"
+#include "image/image_io.h"
+#include "render/features.h"
+#include "render/renderer.h"
+#include "viewer/viewer.h"
 #include "vk/context.h"
 
 #include <algorithm>
@@ -16,16 +17,6 @@
 #include <thread>
 
 namespace drt {
-
-static void print_warnings(const Scene& scene) {
-    if (scene.warnings.empty()) return;
-    std::string line;
-    for (const auto& w : scene.warnings) {
-        if (!line.empty()) line += "; ";
-        line += w;
-    }
-    std::fprintf(stderr, "drt: warning: %s\n", line.c_str());
-}
 
 static void check_writable(const std::string& path) {
     namespace fs = std::filesystem;
@@ -39,23 +30,12 @@ int run_render(const Options& o) {
     check_writable(o.out);
     if (!o.png.empty()) check_writable(o.png);
     if (!o.stats.empty()) check_writable(o.stats);
-    Scene scene = load_gltf(o.scene, LoadOptions{o.camera});
-    print_warnings(scene);
-
-    RenderSettings settings;
-    resolve_size(o, scene.camera.aspect, settings.width, settings.height);
-    settings.spp = o.spp;
-    settings.sampler = o.sampler;
-    settings.max_bounces = o.max_bounces;
-    settings.seed = o.seed;
-    settings.light_samples = o.light_samples;
-
+    Scene scene = load_scene(o);
+    const RenderSettings settings = render_settings(o, scene);
     vk::Context ctx(vk::ContextOptions{o.device, o.validate, {}, {}});
     FlatScene flat = flatten(scene);
-    if (flat.bvh.depth > gpu::BVH_STACK_SIZE)
-        throw Error("BVH too deep for the traversal stack");
-    Renderer renderer(ctx, flat, make_globals(scene, flat, settings), o.sampler,
-                      o.light_samples, AdaptiveSettings{o.adaptive_threshold, o.adaptive_depth});
+    std::unique_ptr<Renderer> made = make_renderer(ctx, scene, flat, settings);
+    Renderer& renderer = *made;
 
     // Progress on stderr, once the render has run a second.
     bool shown = false;
@@ -89,22 +69,11 @@ int run_render(const Options& o) {
     return 0;
 }
 
-static std::string feature_list(uint32_t f) {
-    const char* names[] = {"spheres", "area-lights", "punctual-lights", "metal",
-                           "glass",   "thin-lens",   "motion",          "shading-normals"};
-    std::string s;
-    for (int i = 0; i < 8; ++i)
-        if (f & (1u << i)) {
-            if (!s.empty()) s += ' ';
-            s += names[i];
-        }
-    return s.empty() ? "none (diffuse triangles)" : s;
-}
-
 int run_info(const Options& o) {
-    Scene scene = load_gltf(o.scene, LoadOptions{o.camera});
-    print_warnings(scene);
+    Scene scene = load_scene(o);
     FlatScene flat = flatten(scene);
+    const uint32_t features =
+        scene_features(flat, make_globals(scene, flat, render_settings(o, scene)));
     const Camera& c = scene.camera;
     std::printf("scene        %s\n", o.scene.c_str());
     std::printf("triangles    %zu\n", scene.triangles.size());
@@ -127,7 +96,7 @@ int run_info(const Options& o) {
     std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
                 scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,
                 scene.bounds_hi.z);
-    std::printf("features     %s\n", feature_list(flat.features).c_str());
+    std::printf("features     %s\n", feature_list(features).c_str());
     std::printf("bvh          %zu nodes, depth %u, SAH cost %.3f, built in %.3f s\n",
                 flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds);
     return 0;

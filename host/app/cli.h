@@ -2,7 +2,7 @@
 // process as well as through build/drt.
 #pragma once
 
-#include "options.h"
+#include "app/options.h"
 
 namespace drt {
 

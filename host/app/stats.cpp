@@ -1,5 +1,5 @@
 // stats.cpp — writes RenderStats as JSON (nlohmann::json).
-#include "stats.h"
+#include "app/stats.h"
 
 #include "error.h"
 

@@ -1,7 +1,7 @@
 // viewer.h — `drt view`: a GLFW window that shows the progressive accumulation.
 #pragma once
 
-#include "options.h"
+#include "app/options.h"
 
 namespace drt {
 

@@ -1,0 +1,75 @@
+// bindings.cpp — what the render kernels bind (shaders/bindings.glsl). The read-only scene
+// data are uniform texel buffers of 16-byte texels: lavapipe gathers a texel fetch for all
+// lanes at once, where a storage-buffer load at a per-lane index is a scalar loop over the
+// lanes (README "Speed"); the accumulation, counters and the primitive index are storage
+// buffers.
+#include "render/bindings.h"
+
+namespace drt {
+
+std::vector<VkDescriptorType> render_bindings() {
+    std::vector<VkDescriptorType> b(gpu::BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_TRIANGLES, gpu::BINDING_SPHERES,
+                       gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS, gpu::BINDING_LIGHTS,
+                       gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
+                       gpu::BINDING_MOTION_KEYS})
+        b[t] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    return b;
+}
+
+bool has_loop_limit(const vk::Context& ctx) {
+    return ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+}
+
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
+                                            uint32_t sampler, uint32_t light_samples) {
+    std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
+    spec[gpu::SPEC_FEATURES] = features;
+    spec[gpu::SPEC_SAMPLER] = sampler;
+    spec[gpu::SPEC_LIGHT_SAMPLES] = light_samples;
+    spec[gpu::SPEC_LOOP_LIMITED] = has_loop_limit(ctx);
+    return spec;
+}
+
+template <typename T>
+static vk::Buffer upload(vk::Context& ctx, const std::vector<T>& data, const char* what,
+                         VkBufferUsageFlags usage) {
+    vk::Buffer b(ctx, data.size() * sizeof(T), usage, what);
+    b.upload(data.data(), data.size() * sizeof(T));
+    return b;
+}
+
+// The read-only scene data, as texel buffers (layout.h gives each record's texel count).
+template <typename T>
+static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+    static_assert(sizeof(T) % 16 == 0, "a texel buffer holds whole 16-byte texels");
+    return upload(ctx, data, what, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+}
+
+std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
+                                     const gpu::SceneGlobals& globals) {
+    std::vector<vk::Buffer> b(gpu::BINDING_COUNT);
+    b[gpu::BINDING_GLOBALS] =
+        vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "globals");
+    b[gpu::BINDING_GLOBALS].upload(&globals, sizeof(globals));
+    b[gpu::BINDING_NODES] = texels(ctx, flat.nodes, "BVH nodes");
+    b[gpu::BINDING_PRIM_INDEX] = upload(ctx, flat.prim_index, "BVH primitive index",
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    b[gpu::BINDING_TRIANGLES] = texels(ctx, flat.triangles, "triangles");
+    b[gpu::BINDING_NORMALS] = texels(ctx, flat.normals, "normals");
+    b[gpu::BINDING_SPHERES] = texels(ctx, flat.spheres, "spheres");
+    b[gpu::BINDING_MATERIALS] = texels(ctx, flat.materials, "materials");
+    b[gpu::BINDING_LIGHTS] = texels(ctx, flat.lights, "lights");
+    b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
+    b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
+    b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
+    uint64_t pixels = uint64_t(globals.width) * globals.height;
+    b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_VEC4S_PER_PIXEL * 16,
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
+    b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "statistics");
+    return b;
+}
+
+} // namespace drt

@@ -1,0 +1,29 @@
+// bindings.h — the render kernels' interface on the host, mirroring shaders/bindings.glsl: the
+// descriptor type of each binding, the specialization constants, and the upload of a
+// FlatScene into buffers indexed by binding.
+#pragma once
+
+#include "layout.h"
+#include "render/flatten.h"
+#include "vk/buffer.h"
+
+#include <vector>
+
+namespace drt {
+
+// The descriptor types of the render kernel's set, by binding.
+std::vector<VkDescriptorType> render_bindings();
+
+// Whether the device is a lavapipe whose loops stop after a fixed count per invocation, so the
+// kernels must check it (shaders/bindings.glsl, "lavapipe's loop limit").
+bool has_loop_limit(const vk::Context& ctx);
+
+// The specialization constants of the render kernels, by layout.h's SPEC_* ids.
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
+                                            uint32_t sampler, uint32_t light_samples);
+
+// A flattened scene in buffers indexed by binding, with the accumulation sized for the image.
+std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
+                                     const gpu::SceneGlobals& globals);
+
+} // namespace drt

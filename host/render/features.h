@@ -1,0 +1,25 @@
+// features.h — the kernel's feature bits (layout.h FEATURE_*): what a scene, seen through a
+// camera, needs compiled in. This is the only place they are decided; the render kernels are
+// specialised with the result, so code for what a scene lacks is removed, not branched over.
+#pragma once
+
+#include "layout.h"
+#include "render/flatten.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace drt {
+
+// The bits `flat` needs when rendered with `globals` (its lens and shutter: the viewer changes
+// both). DRT_ALL_FEATURES=1 in the environment sets them all (tools/bench measures what
+// specialisation saves; every path stays correct, only slower).
+uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals);
+
+// The name of each bit, by bit position ("spheres", "thin-lens", ...), for drt info.
+extern const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES;
+// "spheres area-lights ..." for a set of bits.
+std::string feature_list(uint32_t features);
+
+} // namespace drt

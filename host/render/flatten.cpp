@@ -1,0 +1,39 @@
+// flatten.cpp — the Scene as the kernels' flat arrays: materials, motion, geometry and the
+// BVH over it, the light tables. Each concept's packer lives in its own file; this only
+// orders them (the lights need the geometry records, the BVH the motion).
+#include "render/flatten.h"
+
+#include "render/geometry.h"
+#include "render/lights.h"
+#include "render/materials.h"
+#include "render/motion.h"
+
+namespace drt {
+
+FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
+    FlatScene f;
+    f.materials = pack_materials(scene.materials);
+    MotionTable motion = pack_motion(scene);
+    const bool moving = !motion.tracks.empty();
+    f.tracks = std::move(motion.tracks);
+    f.keys = std::move(motion.keys);
+
+    f.bvh = build_bvh(primitive_bounds(scene, moving), bvh_options);
+    // Traversal packs a node's first child or primitive into 32 - NODE_REF_COUNT_BITS bits.
+    if (f.bvh.nodes.size() >= (size_t(1) << (32 - gpu::NODE_REF_COUNT_BITS)))
+        throw Error("too large: " + std::to_string(f.bvh.nodes.size()) +
+                    " BVH nodes, drt's traversal addresses 2^" +
+                    std::to_string(32 - gpu::NODE_REF_COUNT_BITS));
+    f.nodes = std::move(f.bvh.nodes);
+    f.prim_index = std::move(f.bvh.prim_index);
+
+    GeometryTable geometry = pack_geometry(scene, moving);
+    f.lights = pack_area_lights(scene, geometry);
+    f.triangles = std::move(geometry.triangles);
+    f.normals = std::move(geometry.normals);
+    f.spheres = std::move(geometry.spheres);
+    f.punctual = pack_punctual_lights(scene, moving);
+    return f;
+}
+
+} // namespace drt

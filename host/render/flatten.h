@@ -1,0 +1,34 @@
+// flatten.h — from a loaded Scene to the flat arrays the kernels read (shaders/layout.h): the
+// packers of each concept (materials.cpp, motion.cpp, geometry.cpp, lights.cpp) and the BVH
+// over all primitives (bvh.cpp). What the kernel is compiled with is decided from the result
+// by scene_features() (features.h), nowhere else.
+#pragma once
+
+#include "layout.h"
+#include "render/bvh.h"
+#include "scene/scene.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace drt {
+
+// Everything the kernel reads about the scene, as flat arrays. Primitive ids put the triangles
+// first, then the spheres (sphere i is primitive triangles.size() + i).
+struct FlatScene {
+    std::vector<gpu::BvhNode> nodes;
+    std::vector<uint32_t> prim_index;
+    std::vector<gpu::Triangle> triangles;
+    std::vector<gpu::TriangleNormals> normals; // empty when no triangle has shading normals
+    std::vector<gpu::Sphere> spheres;
+    std::vector<gpu::Material> materials;
+    std::vector<gpu::AreaLight> lights;
+    std::vector<gpu::PunctualLight> punctual;
+    std::vector<gpu::MotionTrack> tracks; // empty unless something moves while the shutter is open
+    std::vector<gpu::MotionKey> keys;
+    Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
+};
+
+FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options = {});
+
+} // namespace drt

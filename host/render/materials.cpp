@@ -1,0 +1,25 @@
+// materials.cpp — packs the Scene's materials into the records shaders/materials.glsl scatters
+// with (docs/conventions.md, "Materials"): albedo, emission, metallic, roughness,
+// transmission, ior and the double-sided flag, in the Scene's order (index 0: drt's default).
+#include "render/materials.h"
+
+namespace drt {
+
+std::vector<gpu::Material> pack_materials(const std::vector<Material>& materials) {
+    std::vector<gpu::Material> out;
+    out.reserve(materials.size());
+    for (const Material& m : materials) {
+        gpu::Material g{};
+        g.base_color = glm::vec4(m.base_color, 1.0f);
+        g.emission = glm::vec4(m.emission, 0.0f);
+        g.metallic = m.metallic;
+        g.roughness = m.roughness;
+        g.transmission = m.transmission;
+        g.ior = m.ior;
+        g.flags = m.double_sided ? gpu::MATERIAL_DOUBLE_SIDED : 0u;
+        out.push_back(g);
+    }
+    return out;
+}
+
+} // namespace drt

@@ -1,0 +1,216 @@
+// renderer.cpp — the render loop: a pass adds k samples per pixel as one dispatch per tile,
+// all in one submit; k adapts so a pass takes about PASS_TARGET_SECONDS, bounding the work of
+// every submit (a GPU watchdog never sees a long one) while keeping lavapipe's threads busy.
+#include "render/renderer.h"
+
+#include "render/bindings.h"
+#include "render/camera.h"
+#include "render/features.h"
+#include "render/sampler.h"
+#include "render_spv.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace drt {
+
+// Tile of one dispatch: 256 x 256 pixels = 1024 workgroups of 8 x 8, enough to fill a GPU's
+// or lavapipe's threads, small enough that a dispatch of a few samples stays short.
+constexpr uint32_t TILE = 256;
+// Wall time a pass aims at: short enough for progress reports and watchdogs.
+constexpr double PASS_TARGET_SECONDS = 0.5;
+
+gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
+                               const RenderSettings& settings) {
+    gpu::SceneGlobals g{};
+    pack_camera(settings.camera ? *settings.camera : scene.camera, settings.width,
+                settings.height, !flat.tracks.empty(), g);
+    g.background = glm::vec4(scene.background, 0.0f);
+    g.width = settings.width;
+    g.height = settings.height;
+    g.num_triangles = static_cast<uint32_t>(flat.triangles.size());
+    g.num_spheres = static_cast<uint32_t>(flat.spheres.size());
+    g.num_lights = static_cast<uint32_t>(flat.lights.size());
+    g.num_punctual = static_cast<uint32_t>(flat.punctual.size());
+    g.max_bounces = settings.max_bounces;
+    g.strata = std::max(1u, settings.spp);
+    strata_grid(g.strata, g.strata_x, g.strata_y);
+    g.seed = settings.seed;
+    g.loop_probe = gpu::LOOP_PROBE_ITERATIONS;
+    return g;
+}
+
+std::unique_ptr<Renderer> make_renderer(vk::Context& ctx, const Scene& scene,
+                                        const FlatScene& flat, const RenderSettings& settings) {
+    return std::make_unique<Renderer>(ctx, flat, make_globals(scene, flat, settings), settings);
+}
+
+Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
+                   const RenderSettings& settings)
+    : ctx_(ctx), globals_(globals), features_(scene_features(flat, globals)),
+      sampler_(settings.sampler), buffers_(upload_scene(ctx, flat, globals)), timer_(ctx) {
+    if (settings.sampler == gpu::SAMPLER_ADAPTIVE) {
+        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, features_,
+                                                      settings.light_samples, globals.width,
+                                                      globals.height, settings.adaptive);
+    } else {
+        pipeline_ = std::make_unique<vk::ComputePipeline>(
+            ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
+            render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
+            render_specialization(ctx, features_, settings.sampler, settings.light_samples));
+        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
+    }
+    reset();
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::reset() {
+    buffers_[gpu::BINDING_ACCUM].fill_zero();
+    samples_done_ = 0;
+    primary_rays_ = 0;
+    total_rays_ = 0;
+    device_seconds_ = 0.0;
+}
+
+void Renderer::set_globals(const gpu::SceneGlobals& globals) {
+    if (globals.width != globals_.width || globals.height != globals_.height)
+        throw Error("Renderer::set_globals cannot change the image size; make a new Renderer");
+    globals_ = globals;
+    buffers_[gpu::BINDING_GLOBALS].upload(&globals_, sizeof(globals_));
+    reset();
+}
+
+void Renderer::render_bands(uint32_t first_sample, uint32_t samples,
+                            std::span<const uint32_t> band_starts, uint32_t band_rows) {
+    if (band_rows == 0 || band_rows > TILE || band_rows % gpu::WORKGROUP_SIZE_Y != 0)
+        throw Error("Renderer::render_bands: band_rows must be a multiple of 8 up to 256");
+    if (adaptive_) {
+        // Adaptive passes are whole-image (docs/adaptive.md): the call with row 0 adds them.
+        if (std::find(band_starts.begin(), band_starts.end(), 0u) != band_starts.end())
+            adaptive_passes(first_sample, samples);
+        return;
+    }
+    if (!band_starts.empty()) pass(first_sample, samples, band_starts, band_rows);
+}
+
+void Renderer::count_cut(uint64_t cut) {
+    if (cut > 0 && cut_samples_ == 0)
+        std::fprintf(stderr,
+                     "drt: warning: a sample needed more loop iterations than lavapipe runs in "
+                     "one invocation (65535); its path was cut short (fewer --max-bounces "
+                     "helps)\n");
+    cut_samples_ += cut;
+}
+
+void Renderer::adaptive_passes(uint32_t first_pass, uint32_t passes) {
+    for (uint32_t i = 0; i < passes; ++i) {
+        AdaptiveStats st = adaptive_->pass(first_pass + i, globals_.seed);
+        primary_rays_ += st.primary_rays;
+        total_rays_ += st.total_rays;
+        device_seconds_ += st.seconds;
+        count_cut(st.cut_samples);
+    }
+}
+
+void Renderer::pass(uint32_t first_sample, uint32_t samples,
+                    std::span<const uint32_t> band_starts, uint32_t band_rows) {
+    // Again until no pixel is behind (shaders/bindings.glsl, "lavapipe's loop limit"). A round
+    // in which some pixel finished no sample is followed by one that keeps each pixel's first
+    // sample even if the limit cuts it, so every round makes progress.
+    bool keep_cut = false;
+    for (;;) {
+        Round r = dispatch_round(first_sample, samples, band_starts, band_rows, keep_cut);
+        if (r.pixels_behind == 0) break;
+        ++repeated_rounds_;
+        keep_cut = r.pixels_stuck > 0;
+    }
+}
+
+Renderer::Round Renderer::dispatch_round(uint32_t first_sample, uint32_t samples,
+                                         std::span<const uint32_t> band_starts,
+                                         uint32_t band_rows, bool keep_cut) {
+    VkCommandBuffer cmd = ctx_.begin_commands();
+    // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every
+    // pass and the host keeps the 64-bit totals.
+    vkCmdFillBuffer(cmd, buffers_[gpu::BINDING_STATS].handle(), 0, VK_WHOLE_SIZE, 0);
+    VkMemoryBarrier fill{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    fill.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    fill.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         0, 1, &fill, 0, nullptr, 0, nullptr);
+    timer_.begin(cmd);
+    // One dispatch per tile; tiles touch disjoint pixels, so they need no barrier between them.
+    auto rows = [&](uint32_t y, uint32_t tile_rows) {
+        for (uint32_t x = 0; x < globals_.width; x += TILE) {
+            gpu::DispatchParams p{x, y, first_sample, samples, keep_cut ? 1u : 0u, 0, 0, 0};
+            uint32_t w = std::min(TILE, globals_.width - x);
+            uint32_t h = std::min(tile_rows, globals_.height - y);
+            pipeline_->dispatch(cmd, &p, (w + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
+                                (h + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
+        }
+    };
+    if (band_starts.empty())
+        for (uint32_t y = 0; y < globals_.height; y += TILE) rows(y, TILE);
+    for (uint32_t y : band_starts)
+        if (y < globals_.height) rows(y, band_rows);
+    vk::compute_barrier(cmd);
+    timer_.end(cmd);
+    device_seconds_ += timer_.submit_and_wait(cmd);
+    uint32_t counts[gpu::STAT_COUNT];
+    buffers_[gpu::BINDING_STATS].download(counts, sizeof(counts));
+    primary_rays_ += counts[gpu::STAT_PRIMARY_RAYS];
+    total_rays_ += counts[gpu::STAT_TOTAL_RAYS];
+    count_cut(counts[gpu::STAT_SAMPLES_CUT]);
+    return {counts[gpu::STAT_PIXELS_BEHIND], counts[gpu::STAT_PIXELS_STUCK]};
+}
+
+void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress) {
+    uint32_t done = 0;
+    uint32_t batch = 1;
+    auto start = std::chrono::steady_clock::now();
+    while (done < samples) {
+        uint32_t k = std::min(batch, samples - done);
+        auto t0 = std::chrono::steady_clock::now();
+        if (adaptive_) {
+            k = 1; // one adaptive pass at a time: each is many submits already
+            adaptive_passes(samples_done_, 1);
+        } else {
+            pass(samples_done_, k);
+        }
+        double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        samples_done_ += k;
+        done += k;
+        // Grow or shrink the batch towards the target pass time (at most doubling a step).
+        double per_sample = dt / k;
+        uint32_t ideal = per_sample > 0.0
+                             ? static_cast<uint32_t>(std::clamp(PASS_TARGET_SECONDS / per_sample,
+                                                                1.0, 4096.0))
+                             : 4096u;
+        batch = std::clamp(ideal, 1u, std::max(1u, 2 * k));
+        if (progress)
+            progress({done, samples,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count()});
+    }
+}
+
+std::vector<float> Renderer::image() {
+    uint64_t pixels = uint64_t(globals_.width) * globals_.height;
+    std::vector<glm::vec4> acc(pixels * gpu::ACCUM_VEC4S_PER_PIXEL);
+    buffers_[gpu::BINDING_ACCUM].download(acc.data(), acc.size() * sizeof(glm::vec4));
+    std::vector<float> rgba(pixels * 4);
+    for (uint64_t i = 0; i < pixels; ++i) {
+        glm::vec4 s = acc[gpu::ACCUM_VEC4S_PER_PIXEL * i];
+        float n = s.w > 0.0f ? s.w : 1.0f;
+        rgba[4 * i + 0] = s.x / n;
+        rgba[4 * i + 1] = s.y / n;
+        rgba[4 * i + 2] = s.z / n;
+        rgba[4 * i + 3] = 1.0f;
+    }
+    return rgba;
+}
+
+} // namespace drt
