@@ -48,7 +48,29 @@ set(DRT_SPIRV)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/render.comp)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/display.comp)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/adaptive.comp)
-add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
+# Every GLSL module compiles on its own, so each includes what it uses (not relying on the
+# order a kernel happens to include them in): a one-line kernel per module, compiled and
+# discarded.
+file(GLOB DRT_GLSL_MODULES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
+set(DRT_MODULE_CHECKS)
+foreach(module ${DRT_GLSL_MODULES})
+  get_filename_component(name ${module} NAME_WE)
+  set(wrapper ${CMAKE_BINARY_DIR}/glsl_modules/${name}_alone.comp)
+  file(WRITE ${wrapper}.in "#version 460\n#extension GL_GOOGLE_include_directive : require\n"
+       "#include \"${name}.glsl\"\nlayout(local_size_x = 1) in;\nvoid main() {}\n")
+  configure_file(${wrapper}.in ${wrapper} COPYONLY)
+  set(stamp ${CMAKE_BINARY_DIR}/glsl_modules/${name}.ok)
+  add_custom_command(
+    OUTPUT ${stamp}
+    COMMAND ${CMAKE_SOURCE_DIR}/cmake/glslang_strict.sh ${GLSLANG} --target-env vulkan1.1
+            -I${CMAKE_SOURCE_DIR}/shaders -o ${stamp}.spv ${wrapper}
+    COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+    DEPENDS ${module} ${DRT_GLSL_MODULES} ${CMAKE_SOURCE_DIR}/shaders/layout.h
+    COMMENT "GLSL module ${name}.glsl on its own"
+    VERBATIM)
+  list(APPEND DRT_MODULE_CHECKS ${stamp})
+endforeach()
+add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV} ${DRT_MODULE_CHECKS})
 
 # The host, one concept a file (README "How it works"): app/ (the commands), scene/ (reading
 # glTF), render/ (packing for the kernels, the BVH, the renderer), vk/ (Vulkan), image/ (EXR,
