@@ -2,7 +2,7 @@
 // next-event estimation at diffuse and rough-metal vertices combined with BSDF sampling by
 // multiple importance sampling (Veach 1997, power heuristic), perfect mirrors and glass
 // followed by their sampled direction only, and Russian roulette (unbiased: survivors are
-// divided by the survival probability). `max_bounces` counts scattering events (DESIGN.md,
+// divided by the survival probability). `max_bounces` counts scattering events (docs/conventions.md,
 // --max-bounces).
 #ifndef DRT_INTEGRATE_GLSL
 #define DRT_INTEGRATE_GLSL
@@ -190,7 +190,7 @@ vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
         bool front = dot(ray.dir, sh.ng) < 0.0;
         vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
         vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside
-        // Diffuse and metal: the shading normal turned to face the incoming ray (DESIGN.md).
+        // Diffuse and metal: the shading normal turned to face the incoming ray (docs/conventions.md).
         // It differs from ns only where the ray passes between the shading and the geometric
         // tangent planes (grazing, near the silhouette of a smooth mesh).
         vec3 nv = dot(sh.ns, ray.dir) < 0.0 ? sh.ns : -sh.ns;

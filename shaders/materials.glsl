@@ -1,4 +1,4 @@
-// materials.glsl — how a surface scatters (DESIGN.md, "Materials"):
+// materials.glsl — how a surface scatters (docs/conventions.md, "Materials"):
 //  - diffuse: Lambertian, cosine-weighted sampling (pdf cos/pi, weight = albedo);
 //  - metal: mirror reflection about the shading normal made fuzzy by roughness, direction =
 //    normalize(R + roughness * random point in the unit ball) (Shirley, "Ray Tracing in One

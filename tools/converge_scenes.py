@@ -1,5 +1,5 @@
 """converge_scenes.py — small glTF scenes that each isolate one distribution effect, for
-tools/converge: the error of each sampler on one kind of integrand (DESIGN.md, "Measuring").
+tools/converge: the error of each sampler on one kind of integrand (docs/conventions.md, "Measuring").
 
     edges   emissive polygons and a disc on black, pinhole, --max-bounces 0: only the pixel
             integral (2D, discontinuous at the edges: antialiasing)

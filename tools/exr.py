@@ -1,4 +1,4 @@
-"""exr.py — a small reader of scanline OpenEXR files, enough for drt's own output (DESIGN.md,
+"""exr.py — a small reader of scanline OpenEXR files, enough for drt's own output (docs/conventions.md,
 "Output": scanline, RGBA, 32-bit float, written by OpenEXR with its default ZIP compression).
 
 Handles NO, ZIPS (1 line per block) and ZIP (16 lines per block) compression and HALF, FLOAT

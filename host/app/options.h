@@ -1,4 +1,4 @@
-// options.h — the command line of DESIGN.md ("Command line"): parsing, defaults and range
+// options.h — the command line of docs/conventions.md ("Command line"): parsing, defaults and range
 // checks. Every bad value is a drt::Error with one line that names the option.
 #pragma once
 
@@ -41,7 +41,7 @@ Options parse_options(int argc, char** argv);
 std::string usage();
 const char* sampler_name(uint32_t sampler);
 
-// Image size from the options and the camera's aspect ratio (0 = none): DESIGN.md's rule.
+// Image size from the options and the camera's aspect ratio (0 = none): docs/conventions.md's rule.
 void resolve_size(const Options& options, float aspect, uint32_t& width, uint32_t& height);
 
 } // namespace drt

@@ -1,4 +1,4 @@
-// stats.h — the --stats JSON of DESIGN.md: width, height, spp, sampler, seconds_render (device
+// stats.h — the --stats JSON of docs/conventions.md: width, height, spp, sampler, seconds_render (device
 // work only), seconds_total, primary_rays, rays_total, device.
 #pragma once
 

@@ -1,4 +1,4 @@
-// image_io.h — images out and in. EXR as DESIGN.md fixes it: scanline, RGBA, 32-bit float,
+// image_io.h — images out and in. EXR as docs/conventions.md fixes it: scanline, RGBA, 32-bit float,
 // linear radiance, row 0 at the top. Written to a temporary name and renamed, so a failed write
 // never leaves a partial file under the requested name. PNG previews are tone-mapped (exposure,
 // clamp, sRGB transfer) for people.

@@ -216,7 +216,7 @@ TEST(Metal, SmoothMirrorReflectsExactlyItsAlbedo) {
 }
 
 TEST(Metal, RoughMetalNeverReflectsMoreThanSmooth) {
-    // Fuzzing can only send directions below the surface (absorbed, DESIGN.md), never add
+    // Fuzzing can only send directions below the surface (absorbed, docs/conventions.md), never add
     // energy: under a uniform background a rough sphere is at most the smooth one everywhere,
     // and strictly darker on average.
     Material m;
@@ -453,7 +453,7 @@ TEST(PunctualLights, RoughMetalShowsAPointLightThroughItsLobeDensity) {
 TEST(ShadingNormals, AreTurnedToFaceTheIncomingRay) {
     // A floor (geometric normal +y) whose shading normals all lean towards +x,
     // n = normalize(1, 0.25, 0), lit by a directional light straight down (irradiance E = 2) in
-    // black surroundings; albedo a = 0.5, one bounce. DESIGN.md: the shading normal is turned
+    // black surroundings; albedo a = 0.5, one bounce. docs/conventions.md: the shading normal is turned
     // to face the incoming ray. Seen from +x, n faces the eye and the floor shows Lambert's
     // a/pi E (n . up). Seen from -x at a grazing angle the eye is above the geometric surface
     // but behind n, so the turned normal is -n, which faces away from the light: nothing

@@ -78,7 +78,7 @@ TEST(Images, BackFaceOfASingleSidedEmitterIsDark) {
 
 TEST(Images, PointLightOnADiffusePlaneFollowsTheInverseSquareLaw) {
     // A point light of intensity I at height h above a Lambertian plane of albedo a: directly
-    // below it the irradiance is E = I / h^2 and the radiance L = a / pi * E (DESIGN.md:
+    // below it the irradiance is E = I / h^2 and the radiance L = a / pi * E (docs/conventions.md:
     // intensity is radiant intensity, W/sr). The camera looks straight down at that point;
     // with max_bounces 1 nothing else contributes, and there is no noise (one light, no area).
     Scene s;

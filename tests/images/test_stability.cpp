@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 using glm::dvec3;
 using glm::vec3;
 
-// DESIGN.md "Measuring": mean over pixels and RGB of (x - ref)^2 / (ref^2 + 0.01).
+// docs/conventions.md "Measuring": mean over pixels and RGB of (x - ref)^2 / (ref^2 + 0.01).
 double rel_mse(const Image& im, const std::vector<double>& ref_rgb) {
     double s = 0;
     size_t n = size_t(im.width) * im.height;
@@ -659,7 +659,7 @@ TEST(Stability, BvhSplitChangesSpeedNotTheImage) {
 
 TEST(Stability, MeaninglessInputIsRefusedWithOneLine) {
     // Values with no meaning are refused by the CLI or the loader with exit code 1, one line
-    // starting "drt: error: " and no EXR left behind (DESIGN.md, "Command line").
+    // starting "drt: error: " and no EXR left behind (docs/conventions.md, "Command line").
     std::string text = bytes_of(std::string(DRT_SCENES) + "/default.gltf");
     auto variant = [&](const std::string& from, const std::string& to, const char* name) {
         std::string t = text;

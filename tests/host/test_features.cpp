@@ -1,0 +1,98 @@
+// test_features.cpp — scene_features() (host/render/features.cpp), the one place the kernel's
+// feature bits are decided: a plain diffuse triangle needs none, and each bit is set by
+// exactly the scene content (or lens and shutter) it stands for. The case table must have
+// one entry per bit (static_assert), so a new feature cannot be added without its case.
+#include "render/features.h"
+#include "render/renderer.h"
+
+#include <gtest/gtest.h>
+#include <bit>
+#include <iterator>
+
+namespace drt {
+namespace {
+
+Triangle triangle(uint32_t material) {
+    Triangle t;
+    t.p[0] = glm::vec3(0, 0, 0), t.p[1] = glm::vec3(1, 0, 0), t.p[2] = glm::vec3(0, 1, 0);
+    t.n[0] = t.n[1] = t.n[2] = glm::vec3(0, 0, 1);
+    t.material = material;
+    return t;
+}
+
+// One diffuse triangle, materials [default, diffuse], seen by a pinhole with a closed shutter.
+Scene plain() {
+    Scene s;
+    s.materials = {Material{}, Material{}};
+    s.triangles.push_back(triangle(1));
+    return s;
+}
+
+struct Case {
+    uint32_t bit;
+    void (*add)(Scene&);
+};
+
+const Case CASES[] = {
+    {gpu::FEATURE_SPHERES, [](Scene& s) { s.spheres.push_back(Sphere{}); }},
+    {gpu::FEATURE_AREA_LIGHTS, [](Scene& s) { s.materials[1].emission = glm::vec3(1.0f); }},
+    {gpu::FEATURE_PUNCTUAL_LIGHTS, [](Scene& s) { s.punctual_lights.push_back({}); }},
+    {gpu::FEATURE_METAL, [](Scene& s) { s.materials[1].metallic = 0.5f; }},
+    {gpu::FEATURE_GLASS, [](Scene& s) { s.materials[1].transmission = 1.0f; }},
+    {gpu::FEATURE_THIN_LENS, [](Scene& s) { s.camera.aperture_radius = 0.1f; }},
+    {gpu::FEATURE_MOTION,
+     [](Scene& s) {
+         s.camera.shutter_close = 1.0f;
+         s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
+         s.triangles[0].motion = 0;
+     }},
+    {gpu::FEATURE_SHADING_NORMALS, [](Scene& s) { s.triangles[0].has_normals = true; }},
+};
+static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
+
+uint32_t features_of(const Scene& s) {
+    FlatScene flat = flatten(s);
+    return scene_features(flat, make_globals(s, flat, RenderSettings{}));
+}
+
+TEST(Features, EachBitIsSetByWhatItStandsForAndNothingElse) {
+    ASSERT_EQ(features_of(plain()), 0u);
+    uint32_t seen = 0;
+    for (const Case& c : CASES) {
+        Scene s = plain();
+        c.add(s);
+        EXPECT_EQ(features_of(s), c.bit) << FEATURE_NAMES[std::countr_zero(c.bit)];
+        seen |= c.bit;
+    }
+    EXPECT_EQ(seen, (1u << gpu::FEATURE_COUNT) - 1u) << "every bit has its case";
+}
+
+TEST(Features, UnusedMaterialsAndAStillShutterCostNothing) {
+    // A glass and a metal material no primitive uses, and an animation while the shutter is
+    // closed (the scene is posed at shutterOpen), need no code in the kernel.
+    Scene s = plain();
+    Material glass, metal;
+    glass.transmission = 1.0f;
+    metal.metallic = 1.0f;
+    s.materials.push_back(glass);
+    s.materials.push_back(metal);
+    s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
+    s.triangles[0].motion = 0;
+    EXPECT_EQ(features_of(s), 0u);
+}
+
+TEST(Features, TheViewersLensAndMotionSwitchesAreJudgedFromTheGlobals) {
+    Scene s = plain();
+    s.camera.shutter_close = 1.0f;
+    s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
+    s.triangles[0].motion = 0;
+    FlatScene flat = flatten(s);
+    gpu::SceneGlobals g = make_globals(s, flat, RenderSettings{});
+    EXPECT_EQ(scene_features(flat, g), gpu::FEATURE_MOTION);
+    g.shutter_close = g.shutter_open; // drt view's M: motion off
+    g.aperture_radius = 0.2f;         // ] opens the lens
+    EXPECT_EQ(scene_features(flat, g), gpu::FEATURE_THIN_LENS);
+}
+
+} // namespace
+} // namespace drt
