@@ -12,8 +12,10 @@
 #include "lights.glsl"
 #include "materials.glsl"
 
-// Paths roulette from this many scattering events on (pbrt and Mitsuba use 3-5).
-const uint ROULETTE_DEPTH = 3u;
+// Paths roulette from this many scattering events on, as Mitsuba 3 does (rr_depth 5): from
+// 3 (pbrt-v3) the Cornell box's error at equal samples was 1.34x higher for 0.7x the time,
+// the glass scene's 1.6x for 0.85x (tools/race).
+const uint ROULETTE_DEPTH = 5u;
 
 // Spawn point off a surface (pbrt-v4 6.8.6, "Robust Spawned Ray Origins"): surface_at()
 // bounds the rounding error of the hit point per axis (p_err); the origin moves along the

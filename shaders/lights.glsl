@@ -72,11 +72,16 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     ls.dir = vec3(0.0, 0.0, 1.0);
     ls.dist = 0.0;
     ls.prim = NONE;
-    float u_pick = next_1d(s);
+    // One 2D sample picks the light with u.x and places the point with (u.x rescaled within the
+    // light's cdf interval, u.y), as Mitsuba's mesh emitters reuse theirs: the 2D strata of a
+    // light made of several triangles (a quad of two) then survive the pick, where a separate
+    // 1D pick would hand each triangle a random subset of them.
     vec2 u = next_2d(s);
-    uint li = pick_light(u_pick);
+    uint li = pick_light(u.x);
     AreaLight light = light_at(li);
     if (light.pick_probability <= 0.0) return ls;
+    float lo = li > 0u ? light_at(li - 1u).cdf : 0.0;
+    u.x = clamp((u.x - lo) / (light.cdf - lo), 0.0, ONE_MINUS_EPSILON);
     ls.prim = light.kind == LIGHT_TRIANGLE ? light.prim : globals.num_triangles + light.prim;
     if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
         Triangle tri = triangle_at(light.prim, time);

@@ -23,6 +23,9 @@
 #define PI 3.14159265358979323846
 #endif
 
+// The largest float below 1: every sampler returns numbers in [0, ONE_MINUS_EPSILON].
+const float ONE_MINUS_EPSILON = 0.99999994;
+
 // SAMPLER (bindings.glsl) is a specialization constant, one of SAMPLER_*.
 struct Sampler {
     uint pixel;    // linear pixel index
