@@ -86,6 +86,7 @@ add_library(drt_core STATIC
   host/render/bvh.cpp
   host/render/camera.cpp
   host/render/features.cpp
+  host/render/film.cpp
   host/render/flatten.cpp
   host/render/geometry.cpp
   host/render/lights.cpp

@@ -208,7 +208,9 @@ void main() {
         uint x = id % globals.width, y = params.pixel_row0 + id / globals.width;
         scratch[y * globals.width + x] += vec4(resolve(x, y), 0.0);
     } else if (KERNEL == ADAPTIVE_COMMIT) {
-        accumulate(id, vec4(scratch[id].rgb, 1.0));
+        FilmSum f = FILM_ZERO;
+        add_sample(f, scratch[id].rgb);
+        accumulate(id, f, 1u);
         scratch[id] = vec4(0.0);
     }
 }

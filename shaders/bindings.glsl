@@ -37,7 +37,7 @@ layout(binding = BINDING_MOTION_TRACKS) uniform usamplerBuffer track_texels;
 layout(binding = BINDING_MOTION_KEYS) uniform usamplerBuffer key_texels;
 // One uint a record (no gain as a texel buffer, measured), and what the kernels write.
 layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
-layout(std430, binding = BINDING_ACCUM) buffer Accum { vec4 accum[]; };
+layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 
 // Texel k of record i of a table whose records are `stride` texels long.

@@ -12,9 +12,9 @@
 
 layout(local_size_x = WORKGROUP_SIZE_X, local_size_y = WORKGROUP_SIZE_Y, local_size_z = 1) in;
 layout(push_constant) uniform Push { DisplayParams params; };
-layout(std430, binding = DISPLAY_BINDING_ACCUM) readonly buffer Accum { vec4 accum[]; };
+layout(std430, binding = DISPLAY_BINDING_ACCUM) readonly buffer Accum { uvec4 accum[]; };
 layout(std430, binding = DISPLAY_BINDING_PIXELS) writeonly buffer Pixels { uint pixels[]; };
-layout(std430, binding = DISPLAY_BINDING_PREVIEW) readonly buffer Preview { vec4 preview[]; };
+layout(std430, binding = DISPLAY_BINDING_PREVIEW) readonly buffer Preview { uvec4 preview[]; };
 
 // The viewer renders partial passes in bands of WORKGROUP_SIZE_Y rows, in an interleaved order;
 // a hole is filled from the same row of a band this many bands away at most. Further, the
@@ -29,18 +29,35 @@ uint to_srgb8(float linear) {
     return uint(floor(s * 255.0 + 0.5)); // std::lround for s >= 0
 }
 
-// (sum rgb, count) of pixel (x, y), or of the nearest sampled pixel in its column.
+// A 128-bit fixed-point sum (film.glsl) as a float: close enough to show.
+float fixed_to_float(uvec4 v) {
+    return float(v.w) * 4294967296.0 + float(v.z) + float(v.y) * (1.0 / 4294967296.0) +
+           float(v.x) * (1.0 / 18446744073709551616.0);
+}
+
+// (mean rgb, count) of accumulation pixel i.
+vec4 pixel_of(uint i, bool of_preview) {
+    uint k = ACCUM_UVEC4S_PER_PIXEL * i;
+    uvec4 r = of_preview ? preview[k] : accum[k];
+    uvec4 g = of_preview ? preview[k + 1u] : accum[k + 1u];
+    uvec4 b = of_preview ? preview[k + 2u] : accum[k + 2u];
+    uint n = of_preview ? preview[k + 3u].x : accum[k + 3u].x;
+    if (n == 0u) return vec4(0.0);
+    return vec4(vec3(fixed_to_float(r), fixed_to_float(g), fixed_to_float(b)) / float(n), float(n));
+}
+
+// (mean rgb, count) of pixel (x, y), or of the nearest sampled pixel in its column.
 vec4 sampled(uint x, uint y) {
-    vec4 s = accum[2u * (y * params.width + x)];
+    vec4 s = pixel_of(y * params.width + x, false);
     if (s.w == 0.0 && params.preview_divisor != 0u) {
         uvec2 q = min(uvec2(x, y) / params.preview_divisor,
                       uvec2(params.preview_width - 1u, params.preview_height - 1u));
-        s = preview[2u * (q.y * params.preview_width + q.x)];
+        s = pixel_of(q.y * params.preview_width + q.x, true);
     }
     for (uint k = 1u; s.w == 0.0 && k <= FILL_BANDS; ++k) {
         uint d = k * WORKGROUP_SIZE_Y;
-        if (y >= d) s = accum[2u * ((y - d) * params.width + x)];
-        if (s.w == 0.0 && y + d < params.height) s = accum[2u * ((y + d) * params.width + x)];
+        if (y >= d) s = pixel_of((y - d) * params.width + x, false);
+        if (s.w == 0.0 && y + d < params.height) s = pixel_of((y + d) * params.width + x, false);
     }
     return s;
 }
@@ -50,8 +67,7 @@ void main() {
     if (px.x >= params.width || px.y >= params.height) return;
     vec4 s = sampled(px.x, px.y);
     if (s.w == 0.0) return; // keep the previous frame's pixel
-    float n = s.w > 0.0 ? s.w : 1.0;
-    uvec3 c = uvec3(to_srgb8(s.x / n), to_srgb8(s.y / n), to_srgb8(s.z / n));
+    uvec3 c = uvec3(to_srgb8(s.x), to_srgb8(s.y), to_srgb8(s.z));
     if (params.swap_rb != 0u) c = c.bgr;
     pixels[px.y * params.width + px.x] = c.r | (c.g << 8u) | (c.b << 16u) | (255u << 24u);
 }

@@ -41,7 +41,7 @@ DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[], texel buffer
 DRT_CONST uint BINDING_MATERIALS = 6;  // Material[], texel buffer
 DRT_CONST uint BINDING_LIGHTS = 7;     // AreaLight[], texel buffer (emitters sampled by NEE)
 DRT_CONST uint BINDING_PUNCTUAL = 8;   // PunctualLight[], texel buffer
-DRT_CONST uint BINDING_ACCUM = 9;      // vec4[2 * pixels]: (sum rgb, count), (Kahan compensation)
+DRT_CONST uint BINDING_ACCUM = 9;      // uvec4[ACCUM_UVEC4S_PER_PIXEL * pixels]: fixed-point sums, count
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
 DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[] (texels): each moving node's keys
 DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[] (texels): the keys of all tracks
@@ -257,9 +257,15 @@ struct DispatchParams {
     uint pad2;
 };
 
-// The accumulation buffer (BINDING_ACCUM): per pixel a vec4 (sum rgb, sample count) and a vec4
-// Kahan compensation.
-DRT_CONST uint ACCUM_VEC4S_PER_PIXEL = 2;
+// The accumulation buffer (BINDING_ACCUM), ACCUM_UVEC4S_PER_PIXEL uvec4s a pixel: the sums of its
+// samples' r, g and b as 128-bit unsigned fixed-point numbers (x the least significant word,
+// in units of 2^-ACCUM_FRACTION_BITS), then (sample count, 0, 0, 0). Integer addition is exact
+// and associative, so the sums do not depend on how the samples were split into passes, tiles
+// or machines (film.glsl). A sample above ACCUM_MAX_SAMPLE (2^40, 10^12) is clamped to it, so
+// 2^20 of them cannot overflow the 64 integer bits; below 2^-64 (5e-20) a sample rounds to 0.
+DRT_CONST uint ACCUM_UVEC4S_PER_PIXEL = 4;
+DRT_CONST uint ACCUM_FRACTION_BITS = 64;
+DRT_CONST float ACCUM_MAX_SAMPLE = 1099511627776.0;
 
 // ---- The adaptive sampler (shaders/adaptive.comp, host/adaptive.cpp) ----------------------------
 // Its kernel binds the render set plus these: the lattice of one band of rows (rgb as 3 floats
@@ -328,7 +334,7 @@ struct AdaptiveParams {
 };
 
 // ---- The viewer's display kernel (shaders/display.comp) ----------------------------------------
-// It reads the render kernels' accumulation buffer (BINDING_ACCUM's vec4[2 * pixels]) at its own
+// It reads the render kernels' accumulation buffer (BINDING_ACCUM's layout) at its own
 // binding DISPLAY_BINDING_ACCUM and writes one 8-bit RGBA pixel per uint, in the swapchain's
 // byte order, to DISPLAY_BINDING_PIXELS. DISPLAY_BINDING_PREVIEW is a low-resolution
 // accumulation shown where the full one has no sample yet.

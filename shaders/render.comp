@@ -23,9 +23,7 @@ void main() {
     // this pass already added some.
     uint first = max(samples_in(pixel), params.sample_start);
     uint last = params.sample_start + params.sample_count;
-    // Compensated (Kahan) sum within the dispatch too, which may add thousands of samples.
-    precise vec3 sum = vec3(0.0);
-    precise vec3 carry = vec3(0.0);
+    FilmSum sum = FILM_ZERO; // exact: the same bits however the samples are split (film.glsl)
     uint rays = 0u;
     uint done = 0u;
     uint cut = 0u;
@@ -50,16 +48,13 @@ void main() {
             if (keep) cut++;
         }
         if (keep) {
-            precise vec3 y = L - carry;
-            precise vec3 t = sum + y;
-            carry = (t - sum) - y;
-            sum = t;
+            add_sample(sum, L);
             done++;
             rays += sample_rays;
         }
         ++index;
     } while (index < last && !stopped);
-    if (done > 0u) accumulate(pixel, vec4(sum, float(done)));
+    if (done > 0u) accumulate(pixel, sum, done);
     if (first + done < last) atomicAdd(stats[STAT_PIXELS_BEHIND], 1u);
     if (done == 0u && first < last) atomicAdd(stats[STAT_PIXELS_STUCK], 1u);
     if (cut > 0u) atomicAdd(stats[STAT_SAMPLES_CUT], cut);

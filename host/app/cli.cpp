@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
+#include <unistd.h>
 
 namespace drt {
 
@@ -37,10 +38,12 @@ int run_render(const Options& o) {
     std::unique_ptr<Renderer> made = make_renderer(ctx, scene, flat, settings);
     Renderer& renderer = *made;
 
-    // Progress on stderr, once the render has run a second.
+    // Progress on stderr, once the render has run a second, where stderr is a terminal (a line
+    // redrawn with \r means nothing in a log; scripts and tests read one line per message).
+    const bool terminal = isatty(STDERR_FILENO);
     bool shown = false;
     renderer.render(o.spp, [&](const Progress& p) {
-        if (p.seconds < 1.0 && !shown) return;
+        if (!terminal || (p.seconds < 1.0 && !shown)) return;
         shown = true;
         double rate = p.samples_done / p.seconds;
         double eta = (p.samples_total - p.samples_done) / std::max(rate, 1e-9);

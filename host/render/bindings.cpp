@@ -65,7 +65,7 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
     uint64_t pixels = uint64_t(globals.width) * globals.height;
-    b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_VEC4S_PER_PIXEL * 16,
+    b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
     b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "statistics");

@@ -6,6 +6,7 @@
 #include "render/bindings.h"
 #include "render/camera.h"
 #include "render/features.h"
+#include "render/film.h"
 #include "render/sampler.h"
 #include "render_spv.h"
 
@@ -197,20 +198,12 @@ void Renderer::render(uint32_t samples, const std::function<void(const Progress&
     }
 }
 
-std::vector<float> Renderer::image() {
-    uint64_t pixels = uint64_t(globals_.width) * globals_.height;
-    std::vector<glm::vec4> acc(pixels * gpu::ACCUM_VEC4S_PER_PIXEL);
-    buffers_[gpu::BINDING_ACCUM].download(acc.data(), acc.size() * sizeof(glm::vec4));
-    std::vector<float> rgba(pixels * 4);
-    for (uint64_t i = 0; i < pixels; ++i) {
-        glm::vec4 s = acc[gpu::ACCUM_VEC4S_PER_PIXEL * i];
-        float n = s.w > 0.0f ? s.w : 1.0f;
-        rgba[4 * i + 0] = s.x / n;
-        rgba[4 * i + 1] = s.y / n;
-        rgba[4 * i + 2] = s.z / n;
-        rgba[4 * i + 3] = 1.0f;
-    }
-    return rgba;
+std::vector<FilmPixel> Renderer::film() {
+    std::vector<FilmPixel> f(uint64_t(globals_.width) * globals_.height);
+    buffers_[gpu::BINDING_ACCUM].download(f.data(), f.size() * sizeof(FilmPixel));
+    return f;
 }
+
+std::vector<float> Renderer::image() { return mean_image(film()); }
 
 } // namespace drt

@@ -6,6 +6,7 @@
 
 #include "layout.h"
 #include "render/adaptive.h"
+#include "render/film.h"
 #include "render/flatten.h"
 #include "scene/scene.h"
 #include "vk/buffer.h"
@@ -70,6 +71,8 @@ class Renderer {
                       std::span<const uint32_t> band_starts, uint32_t band_rows);
     // Mean radiance, RGBA float, row 0 at the top, A = 1.
     std::vector<float> image();
+    // The exact per-pixel sums and counts behind it (render/film.h).
+    std::vector<FilmPixel> film();
 
     uint32_t samples_done() const { return samples_done_; }
     uint64_t primary_rays() const { return primary_rays_; }

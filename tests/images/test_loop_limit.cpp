@@ -32,11 +32,8 @@ RenderSettings small(uint32_t spp, uint32_t sampler) {
 
 // Every pixel's sample count, from the accumulation buffer's fourth channel.
 std::vector<float> counts(Renderer& r) {
-    const size_t pixels = size_t(r.globals().width) * r.globals().height;
-    std::vector<glm::vec4> acc(pixels * gpu::ACCUM_VEC4S_PER_PIXEL);
-    r.buffer(gpu::BINDING_ACCUM).download(acc.data(), acc.size() * sizeof(glm::vec4));
     std::vector<float> n;
-    for (size_t i = 0; i < pixels; ++i) n.push_back(acc[gpu::ACCUM_VEC4S_PER_PIXEL * i].w);
+    for (const FilmPixel& p : r.film()) n.push_back(float(p.count.x));
     return n;
 }
 
@@ -45,7 +42,7 @@ TEST(LoopLimit, ALongPassIsDispatchedAgainUntilEverySampleIsIn) {
     // 4096 samples of every pixel in one pass: about 30 loop iterations a sample, so one
     // invocation cannot finish them within 65535 and the pass takes several rounds. (Once, when
     // nothing handled the limit, this image came out at half brightness.) It must equal 64
-    // passes of 64 samples to float rounding, with every pixel's count exactly 4096.
+    // passes of 64 samples bit for bit, with every pixel's count exactly 4096.
     Scene s = lit_floor();
     FlatScene flat = flatten(s);
     for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_SOBOL}) {
@@ -58,9 +55,7 @@ TEST(LoopLimit, ALongPassIsDispatchedAgainUntilEverySampleIsIn) {
         for (float n : counts(*one)) ASSERT_EQ(n, 4096.0f);
         std::unique_ptr<Renderer> many = make_renderer(context(), s, flat, rs);
         for (uint32_t k = 0; k < 64; ++k) many->render_bands(64 * k, 64, all_rows, 8);
-        std::vector<float> a = one->image(), b = many->image();
-        for (size_t i = 0; i < a.size(); ++i)
-            ASSERT_NEAR(a[i], b[i], 1e-5f * (1.0f + b[i])) << "value " << i;
+        EXPECT_TRUE(one->image() == many->image()) << "one pass and 64 differ";
     }
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
@@ -86,8 +81,7 @@ TEST(LoopLimit, SamplesThatAloneReachTheLimitAreKeptAndCounted) {
     std::unique_ptr<Renderer> normal = make_renderer(context(), s, flat, rs);
     normal->render(rs.spp);
     EXPECT_EQ(normal->cut_samples(), 0u);
-    std::vector<float> a = cut.image(), b = normal->image();
-    for (size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-6f * (1.0f + b[i])) << i;
+    EXPECT_TRUE(cut.image() == normal->image()) << "the kept samples are not the samples";
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 

@@ -1,7 +1,7 @@
 // Stability tests: where sampling methods are known to fail, drt fails the known way and no
 // worse. Aliasing of the regular grid against an analytic coverage reference, the 1/spp noise
 // of random sampling, self-intersection far from the origin and at millimetre scale, fireflies,
-// degenerate input, long accumulation (Kahan), determinism and BVH-independence. Each expected
+// degenerate input, long accumulation (exact integer sums), determinism and BVH-independence. Each expected
 // value says where it comes from; docs/stability.md lists them with the measured values.
 #include "images/helpers.h"
 #include "meshes.h"
@@ -471,8 +471,9 @@ TEST(Stability, OneAndTwoToTheTwentySamplesPerPixel) {
 }
 
 // Every sample of an emitter filling the view is exactly its radiance (L, 3L, 7L), L = 0.1f;
-// after 10^5 samples the mean must be exact to 1e-5 relative. Compensated (Kahan) summation
-// keeps the error near one rounding of the sum (~1e-7); a plain float running sum drifts (each
+// after 10^5 samples the mean must be exactly that float. Each sample is a whole number of
+// 2^-64 units (0.1f = 13421773 x 2^-27) and the film adds them as integers (film.glsl), so the
+// sum is exact and sum / count rounds back to L itself. A plain float running sum drifts (each
 // add to a sum near 10^4 rounds by up to ULP/2 = 5e-4, biased for a constant addend), which
 // the C++ float sum below shows: that is the failure this test would catch.
 void expect_exact_accumulation(uint32_t sampler) {
@@ -496,15 +497,15 @@ void expect_exact_accumulation(uint32_t sampler) {
                     double want = double((c == 0 ? 1 : c == 1 ? 3 : 7) * L);
                     worst = std::max(worst, std::abs(pixel(im, x, y)[c] - want) / want);
                 }
-        std::printf("[ kahan ] sampler %u, %u samples: worst relative error %.3g\n", sampler, n,
+        std::printf("[ film ] sampler %u, %u samples: worst relative error %.3g\n", sampler, n,
                     worst);
     }
     float naive = 0.0f;
     for (int i = 0; i < 100000; ++i) naive += L;
     double naive_err = std::abs(double(naive) / 1e5 / double(L) - 1.0);
-    std::printf("[ kahan ] plain float sum of 1e5: relative error %.3g\n", naive_err);
-    EXPECT_LT(worst, 1e-5);
-    EXPECT_GT(naive_err, 1e-5) << "the bound would not tell a plain sum from a compensated one";
+    std::printf("[ film ] plain float sum of 1e5: relative error %.3g\n", naive_err);
+    EXPECT_EQ(worst, 0.0);
+    EXPECT_GT(naive_err, 1e-5) << "a plain float sum would pass a bound this loose";
 }
 
 TEST(Stability, LongAccumulationOfAConstantIsExact) {
@@ -512,13 +513,9 @@ TEST(Stability, LongAccumulationOfAConstantIsExact) {
     expect_exact_accumulation(gpu::SAMPLER_SOBOL);
 }
 
-// RENDERER BUG (docs/stability.md): with the jittered sampler at spp = 10^5 a few samples per
-// pixel (2-4 of 10^5, different pixels each run) are counted but add nothing, as if their path
-// ended before reaching the emitter: random and sobol are exact on the same scene, so the sum
-// is fine and the samples are cut short. The likely cause is lavapipe's per-invocation loop
-// limit (render.cpp LAVAPIPE_LOOP_LIMIT) reached inside permute()'s cycle walk over 10^5 strata,
-// whose length is unbounded (geometric) and so not covered by the 2 x costliest margin of
-// render.comp's budget. Enable when fixed.
+// Jittered at 10^5 spp walks permute()'s cycles over 10^5 strata, of unbounded (geometric)
+// length: once, with the loop limit counted by hand, a few samples per pixel were cut short
+// and added nothing. The probe (bindings.glsl) catches every cut, so the mean is exact.
 TEST(Stability, LongJitteredAccumulationOfAConstantIsExact) {
     expect_exact_accumulation(gpu::SAMPLER_JITTERED);
 }
@@ -563,8 +560,8 @@ TEST(Stability, SameSeedGivesTheSameExrBytes) {
 
 TEST(Stability, UnevenFrameSplitsGiveTheSameImage) {
     // 24 spp of the default scene as one pass, as 24 frames of 1, and as 5 + 11 + 8: sample s
-    // of pixel p does not depend on the split, so the images differ only by the order of the
-    // float sums (each pixel sum carries a Kahan compensation: ~1e-7 relative, 1e-5 allowed).
+    // of pixel p does not depend on the split, and the film's integer sums do not depend on
+    // the order they are added in (film.glsl), so the images are the same bits.
     Scene scene = load_gltf(std::string(DRT_SCENES) + "/default.gltf");
     RenderSettings rs;
     rs.width = rs.height = 16;
@@ -578,13 +575,8 @@ TEST(Stability, UnevenFrameSplitsGiveTheSameImage) {
     };
     std::vector<float> one = run({24}), many = run(std::vector<uint32_t>(24, 1)),
                        uneven = run({5, 11, 8});
-    double worst = 0;
-    for (size_t i = 0; i < one.size(); ++i) {
-        worst = std::max(worst, double(std::abs(one[i] - many[i])) / (std::abs(one[i]) + 1e-3));
-        worst = std::max(worst, double(std::abs(one[i] - uneven[i])) / (std::abs(one[i]) + 1e-3));
-    }
-    std::printf("[ splits ] largest relative difference %.3g\n", worst);
-    EXPECT_LT(worst, 1e-5);
+    EXPECT_TRUE(one == many) << "24 passes of 1 differ from one pass of 24";
+    EXPECT_TRUE(one == uneven) << "passes of 5, 11 and 8 differ from one pass of 24";
 }
 
 // ---- BVH quality: speed, not the image ------------------------------------------------------

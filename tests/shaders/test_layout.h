@@ -10,6 +10,18 @@ namespace drt::gpu {
 using uvec4 = glm::uvec4;
 #endif
 
+// film.comp: the film's fixed point (shaders/film.glsl) of a and b, and of their sum.
+struct FilmCase {
+    float a;
+    float b;
+    uint pad0;
+    uint pad1;
+};
+struct FilmResult {
+    uvec4 fixed_a;
+    uvec4 fixed_sum; // add_fixed(to_fixed(a), to_fixed(b))
+};
+
 // intersect.comp: one ray against one primitive.
 DRT_CONST uint CASE_TRIANGLE = 0;
 DRT_CONST uint CASE_SPHERE = 1;
