@@ -50,13 +50,15 @@ drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/display.comp)
 drt_compile_shader(DRT_SPIRV ${CMAKE_SOURCE_DIR}/shaders/adaptive.comp)
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV})
 
+# The glTF loader: one file per thing it reads (host/scene/gltf_internal.h lists them).
+file(GLOB DRT_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/scene/*.cpp)
+
 add_library(drt_core STATIC
   host/options.cpp
   host/vk/context.cpp
   host/vk/buffer.cpp
   host/vk/pipeline.cpp
-  host/scene/animation.cpp
-  host/scene/gltf.cpp
+  ${DRT_SCENE_SOURCES}
   host/bvh.cpp
   host/render.cpp
   host/adaptive.cpp

@@ -1,5 +1,6 @@
 // gltf.h — loads a glTF 2.0 file (.gltf or .glb) with tinygltf into a drt::Scene, following
-// DESIGN.md's conventions. Throws drt::Error with one clear line for anything it cannot load.
+// docs/conventions.md's scene conventions. Throws drt::Error with one clear line for anything it
+// cannot load.
 #pragma once
 
 #include "scene/scene.h"

@@ -1,5 +1,5 @@
 // scene.h — what a glTF file says, in drt's own terms: world-space triangles and spheres,
-// materials, emitters, punctual lights, cameras and the background (DESIGN.md, "Scene
+// materials, emitters, punctual lights, cameras and the background (docs/conventions.md, "Scene
 // conventions"). The loader (gltf.cpp) fills it; the renderer flattens it into the buffers of
 // shaders/layout.h. Nothing here knows about Vulkan.
 #pragma once

@@ -401,7 +401,7 @@ TEST(GltfMaterials, BackgroundComesFromSceneExtras) {
     expect_vec(load("drt/materials.gltf").background, {0.1f, 0.2f, 0.3f});
     EXPECT_ERROR_HAS("drt/background_negative.gltf", "background");
     EXPECT_ERROR_HAS("drt/material_out_of_range.gltf", "material 'hot': emissiveFactor");
-    // Above glTF's bound of 1 the factor is used as given (DESIGN.md: the radiance is
+    // Above glTF's bound of 1 the factor is used as given (docs/conventions.md: the radiance is
     // emissiveFactor x emissiveStrength), with a warning.
     Scene bright = load("drt/material_bright.gltf");
     expect_vec(bright.materials[1].emission, {2.0f, 0.5f, 0.0f});

@@ -1,0 +1,177 @@
+// gltf_internal.h — what the glTF loader's files (gltf.cpp, accessors.cpp, extras.cpp,
+// nodes.cpp, materials.cpp, meshes.cpp, spheres.cpp, cameras.cpp, lights.cpp) share: the
+// tinygltf names, one-line errors and warnings, labels that name a place in the file, finite
+// checks, the size limits, and each file's entry points, in the order build_scene calls them.
+// Not part of drt's interface: only host/scene includes it.
+#pragma once
+
+#include "scene/animation.h"
+#include "scene/gltf.h"
+#include "scene/scene.h"
+
+#include "layout.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace drt::gltf {
+
+using tinygltf::Model;
+using tinygltf::Value;
+
+// Size limits, checked before anything large is allocated. The renderer keeps every triangle's
+// vertices in a texel buffer of gpu::Triangle records (its shading normals in one of the same
+// size, shaders/layout.h), and 128 MiB is the smallest maxStorageBufferRange a device may
+// report, so a scene must fit that as well as 2^26 triangles. The device's own limits are
+// checked again when the buffers are made (vk/buffer.cpp).
+constexpr uint64_t kMaxTriangles = 1ull << 26;
+constexpr uint64_t kMaxBufferBytes = 128ull << 20;
+constexpr uint64_t kGpuTriangleBytes = sizeof(gpu::Triangle);
+constexpr uint64_t kGpuSphereBytes = sizeof(gpu::Sphere);
+constexpr uint64_t kMaxSceneTriangles =
+    std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
+// An accessor without a bufferView is all zeros, so its count is backed by no data at all.
+constexpr uint64_t kMaxUnbackedAccessorBytes = 1ull << 30;
+
+// Accessor component types (glTF 2.0 spec 3.6.2.2).
+constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125,
+              kFloat = 5126;
+
+[[noreturn]] inline void fail(const std::string& what) {
+    throw Error(what);
+}
+
+// Each warning once, in the order first seen.
+struct Warnings {
+    std::vector<std::string> list;
+    void add(const std::string& w) {
+        if (std::find(list.begin(), list.end(), w) == list.end()) list.push_back(w);
+    }
+    void count(const std::string& what, size_t n, const char* verb) {
+        if (n > 0) add(what + " (" + std::to_string(n) + ") " + verb);
+    }
+};
+
+inline std::string str(size_t i) {
+    return std::to_string(i);
+}
+
+inline std::string label(const char* kind, const std::string& name, size_t i) {
+    return name.empty() ? std::string(kind) + " " + str(i) : std::string(kind) + " '" + name + "'";
+}
+inline std::string node_label(const Model& m, size_t i) {
+    return label("node", m.nodes[i].name, i);
+}
+inline std::string mesh_label(const Model& m, size_t i, size_t p) {
+    return label("mesh", m.meshes[i].name, i) + " primitive " + str(p);
+}
+
+inline bool finite(double v) {
+    return std::isfinite(v);
+}
+inline bool all_finite(const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), finite);
+}
+inline bool all_finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+inline bool all_finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// ---- accessors.cpp: buffers, bufferViews, accessors -------------------------------------------
+
+size_t component_size(int type);
+void validate_buffers(const Model& m);
+void validate_accessor(const Model& m, size_t i);
+// A validated, non-matrix accessor as count x components floats, sparse values applied.
+std::vector<float> read_floats(const Model& m, size_t i);
+// A validated SCALAR unsigned accessor (indices).
+std::vector<uint32_t> read_uints(const Model& m, size_t i);
+// An accessor reference that must exist and must not be one of unknown type.
+const tinygltf::Accessor& accessor_ref(const Model& m, int i, const std::set<int>& unknown,
+                                       const std::string& where);
+
+// ---- extras.cpp: extras.drt and extension objects ---------------------------------------------
+
+// extras.drt (or an extension object): nullptr when absent, Error when not an object.
+const Value* drt_object(const Value& extras, const std::string& where);
+std::optional<double> opt_number(const Value* obj, const char* key, const std::string& where);
+const Value* extension(const tinygltf::ExtensionMap& ext, const char* name,
+                       const std::string& where);
+
+// ---- nodes.cpp: hierarchy, traversal, the animation rig, motion tracks -------------------------
+
+// Validates node references and that the hierarchy is a forest; returns each node's parent.
+std::vector<int32_t> validate_nodes(const Model& m);
+// The roots drt renders: the default scene's, scenes[0]'s, or (no scenes) every root node.
+// Returns the index of the scene used, -1 for none.
+int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<int>& roots);
+// Depth-first pre-order from the roots, in list order: the order cameras are found in.
+std::vector<size_t> traverse(const Model& m, const std::vector<int>& roots);
+Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set<int>& unknown,
+              Scene& scene, Warnings& warnings);
+// Motion tracks of the nodes (in `order`) whose world matrix changes while the shutter is open;
+// returns each node's track index or STATIC. Nothing moves when the shutter is closed.
+std::vector<uint32_t> motion_tracks(const Model& m, const Rig& rig,
+                                    const std::vector<glm::mat4>& world_open,
+                                    const std::vector<size_t>& order, Scene& scene);
+
+// ---- materials.cpp ----------------------------------------------------------------------------
+
+Material convert_material(const Model& m, size_t i, Warnings& warnings);
+
+// ---- meshes.cpp: mesh primitives --------------------------------------------------------------
+
+struct LocalTriangle {
+    glm::vec3 p[3];
+    glm::vec3 n[3];
+    bool has_normals = false;
+    uint32_t material = 0;
+};
+
+// Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
+std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
+                                                      const std::vector<size_t>& order,
+                                                      Warnings& warnings);
+void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
+                   uint32_t motion, const std::string& where, Scene& scene);
+
+// ---- spheres.cpp ------------------------------------------------------------------------------
+
+// Node extras {"drt": {"sphere": {"radius": r, "material": m}}}; radius defaults to 1.
+void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motion, Scene& scene);
+
+// ---- cameras.cpp ------------------------------------------------------------------------------
+
+void validate_cameras(const Model& m);
+// The camera node: by node name, then camera name, else the first perspective camera found.
+// Returns -1 when the scene has none and no name was asked for.
+int choose_camera(const Model& m, const std::vector<size_t>& order, const std::string& wanted,
+                  Scene& scene, Warnings& warnings);
+// Thin lens and shutter from extras.drt of the camera object, else of its node.
+void read_lens(const Model& m, size_t node, Camera& cam);
+// The node's world frame without its scale: forward = -Z, up = +Y, right = +X, orthonormal.
+void camera_frame(const glm::mat4& world, const std::string& where, Camera& cam);
+// No usable camera: a default camera that frames the scene's bounds.
+void frame_bounds(Scene& scene);
+
+// ---- lights.cpp: punctual lights and the background -------------------------------------------
+
+// A light index of node.extensions.KHR_lights_punctual, -1 when the node has none.
+int node_light(const Model& m, size_t i);
+void validate_lights(const Model& m, Warnings& warnings);
+PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
+                            const std::string& where);
+glm::vec3 read_background(const Model& m, int s);
+
+} // namespace drt::gltf

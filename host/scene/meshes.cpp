@@ -1,0 +1,212 @@
+// meshes.cpp — mesh primitives (glTF 2.0 spec 3.7.2): attributes and modes checked and counted
+// against drt's triangle limit before any data is read, each mesh decoded once in its own space
+// (lists, strips with alternating winding, fans), then instanced under a node's world matrix
+// with inverse-transpose normals and mirrored transforms keeping the front face (spec 3.7.2.1).
+#include "scene/gltf_internal.h"
+
+#include <algorithm>
+
+namespace drt::gltf {
+
+namespace {
+
+// What a primitive contributes, checked before any of its data is read.
+struct PrimitivePlan {
+    int position = -1;
+    int normal = -1;
+    int indices = -1;
+    int mode = TINYGLTF_MODE_TRIANGLES;
+    uint32_t material = 0;
+    uint64_t triangles = 0;
+};
+
+PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::set<int>& unknown,
+                             Warnings& warnings, size_t& skipped_lines,
+                             size_t& skipped_no_position) {
+    const tinygltf::Primitive& p = m.meshes[mi].primitives[pi];
+    const std::string where = mesh_label(m, mi, pi);
+    PrimitivePlan plan;
+    plan.mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    if (plan.mode > TINYGLTF_MODE_TRIANGLE_FAN)
+        fail(where + ": unknown mode " + std::to_string(p.mode));
+    for (const auto& [name, index] : p.attributes) {
+        const auto& a = accessor_ref(m, index, unknown, where + " attribute " + name);
+        if (name == "POSITION" || name == "NORMAL") {
+            if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != kFloat)
+                fail(where + ": " + name + " must be VEC3 FLOAT");
+            (name == "POSITION" ? plan.position : plan.normal) = index;
+        } else if (name.rfind("COLOR_", 0) == 0) {
+            warnings.add("vertex colours ignored");
+        } else if (name.rfind("TEXCOORD_", 0) == 0) {
+            warnings.add("texture coordinates ignored");
+        } else if (name == "TANGENT") {
+            warnings.add("tangents ignored");
+        } else if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) {
+            warnings.add("skinning attributes ignored");
+        }
+    }
+    if (!p.targets.empty()) warnings.add("morph targets ignored");
+    if (p.material >= int(m.materials.size()) || p.material < -1)
+        fail(where + ": material " + std::to_string(p.material) + " does not exist");
+    plan.material = uint32_t(p.material + 1);
+    uint64_t vertices = plan.position >= 0 ? m.accessors[size_t(plan.position)].count : 0;
+    if (plan.normal >= 0 && plan.position >= 0 &&
+        m.accessors[size_t(plan.normal)].count != vertices)
+        fail(where + ": NORMAL and POSITION have different counts");
+    uint64_t n = vertices;
+    if (p.indices >= 0 || p.indices < -1) {
+        const auto& a = accessor_ref(m, p.indices, unknown, where + " indices");
+        if (a.type != TINYGLTF_TYPE_SCALAR ||
+            (a.componentType != kUByte && a.componentType != kUShort && a.componentType != kUInt))
+            fail(where + ": indices must be SCALAR unsigned byte, short or int");
+        plan.indices = p.indices;
+        n = a.count;
+    }
+    if (plan.mode < TINYGLTF_MODE_TRIANGLES) {
+        ++skipped_lines;
+        plan.triangles = 0;
+        return plan;
+    }
+    if (plan.position < 0) {
+        ++skipped_no_position;
+        return plan;
+    }
+    if (plan.mode == TINYGLTF_MODE_TRIANGLES) {
+        if (n % 3 != 0) fail(where + ": " + str(n) + " vertices do not make whole triangles");
+        plan.triangles = n / 3;
+    } else {
+        plan.triangles = n >= 3 ? n - 2 : 0;
+    }
+    return plan;
+}
+
+// Corner k of triangle t of a list, strip or fan (strips alternate winding, as the spec says).
+uint32_t corner(int mode, uint64_t t, int k) {
+    if (mode == TINYGLTF_MODE_TRIANGLES) return uint32_t(3 * t + uint64_t(k));
+    if (mode == TINYGLTF_MODE_TRIANGLE_FAN) return k == 0 ? 0 : uint32_t(t + uint64_t(k));
+    if (t % 2 == 1 && k < 2) return uint32_t(t + uint64_t(1 - k));
+    return uint32_t(t + uint64_t(k));
+}
+
+void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan& plan,
+                      std::vector<LocalTriangle>& out) {
+    if (plan.triangles == 0) return;
+    const std::string where = mesh_label(m, mi, pi);
+    std::vector<float> pos = read_floats(m, size_t(plan.position));
+    if (!std::all_of(pos.begin(), pos.end(), [](float v) { return std::isfinite(v); }))
+        fail(where + ": POSITION contains NaN or infinite values");
+    std::vector<float> nor;
+    if (plan.normal >= 0) {
+        nor = read_floats(m, size_t(plan.normal));
+        if (!std::all_of(nor.begin(), nor.end(), [](float v) { return std::isfinite(v); }))
+            fail(where + ": NORMAL contains NaN or infinite values");
+    }
+    const size_t vertices = pos.size() / 3;
+    std::vector<uint32_t> idx;
+    if (plan.indices >= 0) {
+        idx = read_uints(m, size_t(plan.indices));
+        for (uint32_t v : idx)
+            if (v >= vertices)
+                fail(where + ": index " + str(v) + " is out of range (" + str(vertices) +
+                     " vertices)");
+    }
+    for (uint64_t t = 0; t < plan.triangles; ++t) {
+        LocalTriangle tri;
+        tri.material = plan.material;
+        tri.has_normals = plan.normal >= 0;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t c = corner(plan.mode, t, k);
+            uint32_t v = idx.empty() ? c : idx[c];
+            tri.p[k] = glm::vec3(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+            if (tri.has_normals) tri.n[k] = glm::vec3(nor[3 * v], nor[3 * v + 1], nor[3 * v + 2]);
+        }
+        out.push_back(tri);
+    }
+}
+
+std::string too_large(uint64_t triangles) {
+    return "scene too large: " + str(triangles) + " triangles (drt's limit is " +
+           str(kMaxSceneTriangles) + ", " + str(kMaxBufferBytes >> 20) + " MiB of " +
+           str(kGpuTriangleBytes) + "-byte triangles)";
+}
+
+// Unit normal of the triangle's counter-clockwise front; any unit vector when it has no area.
+glm::vec3 face_normal(const glm::vec3 p[3]) {
+    glm::vec3 c = glm::cross(p[1] - p[0], p[2] - p[0]);
+    float len = glm::length(c);
+    return len > 0.0f && std::isfinite(len) ? c / len : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+} // namespace
+
+// Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
+std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
+                                                      const std::vector<size_t>& order,
+                                                      Warnings& warnings) {
+    std::vector<std::vector<PrimitivePlan>> plans(m.meshes.size());
+    std::vector<uint64_t> mesh_triangles(m.meshes.size(), 0);
+    size_t skipped_lines = 0, skipped_no_position = 0;
+    uint64_t all = 0;
+    for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
+        for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+            plans[mi].push_back(
+                plan_primitive(m, mi, pi, unknown, warnings, skipped_lines, skipped_no_position));
+            mesh_triangles[mi] += plans[mi].back().triangles;
+        }
+        all += mesh_triangles[mi];
+        if (all > kMaxSceneTriangles) fail(too_large(all));
+    }
+    warnings.count("point and line primitives", skipped_lines, "skipped");
+    warnings.count("primitives without POSITION", skipped_no_position, "skipped");
+    uint64_t instanced = 0;
+    for (size_t i : order) {
+        if (m.nodes[i].mesh >= 0) instanced += mesh_triangles[size_t(m.nodes[i].mesh)];
+        if (instanced > kMaxSceneTriangles) fail(too_large(instanced));
+    }
+    std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
+    for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
+        meshes[mi].reserve(size_t(mesh_triangles[mi]));
+        for (size_t pi = 0; pi < plans[mi].size(); ++pi)
+            decode_primitive(m, mi, pi, plans[mi][pi], meshes[mi]);
+    }
+    return meshes;
+}
+
+void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
+                   uint32_t motion, const std::string& where, Scene& scene) {
+    const glm::mat3 linear(world);
+    const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
+    // A mirroring transform turns counter-clockwise into clockwise; swapping two corners keeps
+    // the front face (emission, glass orientation) where the file meant it (glTF 3.7.2.1).
+    const bool mirrored = glm::determinant(linear) < 0.0f;
+    for (const LocalTriangle& lt : mesh) {
+        Triangle t;
+        t.material = lt.material;
+        t.node = node;
+        t.motion = motion;
+        t.has_normals = lt.has_normals;
+        for (int k = 0; k < 3; ++k) {
+            t.p[k] = glm::vec3(world * glm::vec4(lt.p[k], 1.0f));
+            if (!all_finite(t.p[k])) fail(where + ": transformed positions are not finite");
+        }
+        if (mirrored) std::swap(t.p[1], t.p[2]);
+        const glm::vec3 face = face_normal(t.p);
+        for (int k = 0; k < 3; ++k) {
+            if (!lt.has_normals) {
+                t.n[k] = face;
+                continue;
+            }
+            int src = mirrored && k > 0 ? 3 - k : k;
+            glm::vec3 n = normal_matrix * lt.n[src];
+            float len = glm::length(n);
+            t.n[k] = len > 0.0f && std::isfinite(len) ? n / len : face;
+        }
+        for (const glm::vec3& p : t.p) {
+            scene.bounds_lo = glm::min(scene.bounds_lo, p);
+            scene.bounds_hi = glm::max(scene.bounds_hi, p);
+        }
+        scene.triangles.push_back(t);
+    }
+}
+
+} // namespace drt::gltf

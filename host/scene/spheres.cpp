@@ -1,0 +1,50 @@
+// spheres.cpp — drt's analytic spheres: a node's extras.drt.sphere (README "Geometry"), centred at
+// the node's world origin, its radius scaled by the node's world scale, which must be uniform.
+#include "scene/gltf_internal.h"
+
+#include <algorithm>
+
+namespace drt::gltf {
+
+// Node extras {"drt": {"sphere": {"radius": r, "material": m}}}; radius defaults to 1.
+void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motion, Scene& scene) {
+    const std::string where = node_label(m, i);
+    const Value* drt = drt_object(m.nodes[i].extras, where);
+    if (!drt || !drt->Has("sphere")) return;
+    const Value& s = drt->Get("sphere");
+    if (!s.IsObject()) fail(where + ": extras.drt.sphere must be an object");
+    double radius = opt_number(&s, "radius", where + " sphere").value_or(1.0);
+    if (radius < 0.0) fail(where + ": sphere radius must be >= 0");
+    Sphere sphere;
+    sphere.node = uint32_t(i);
+    sphere.motion = motion;
+    if (s.Has("material")) {
+        const Value& mv = s.Get("material");
+        double mat = mv.IsNumber() ? mv.GetNumberAsDouble() : -1.0;
+        if (mat < 0.0 || mat != std::floor(mat) || mat >= double(m.materials.size()))
+            fail(where + ": sphere material does not name an existing material");
+        sphere.material = uint32_t(mat) + 1;
+    }
+    // The radius scales with the node, which needs the same scale on every axis (no shear).
+    glm::vec3 c[3] = {glm::vec3(world[0]), glm::vec3(world[1]), glm::vec3(world[2])};
+    glm::vec3 len(glm::length(c[0]), glm::length(c[1]), glm::length(c[2]));
+    float top = std::max({len.x, len.y, len.z});
+    const float tol = 1e-4f * top;
+    bool uniform = std::abs(len.x - len.y) <= tol && std::abs(len.y - len.z) <= tol &&
+                   std::abs(len.x - len.z) <= tol && std::abs(glm::dot(c[0], c[1])) <= tol * top &&
+                   std::abs(glm::dot(c[1], c[2])) <= tol * top &&
+                   std::abs(glm::dot(c[0], c[2])) <= tol * top;
+    if (!uniform)
+        fail(where + ": a sphere needs a uniform scale, but the node's world scale is (" +
+             std::to_string(len.x) + ", " + std::to_string(len.y) + ", " + std::to_string(len.z) +
+             ")");
+    sphere.center = glm::vec3(world[3]);
+    sphere.radius = float(radius) * (len.x + len.y + len.z) / 3.0f;
+    if (!all_finite(sphere.center) || !std::isfinite(sphere.radius))
+        fail(where + ": sphere position or radius is not finite");
+    scene.bounds_lo = glm::min(scene.bounds_lo, sphere.center - sphere.radius);
+    scene.bounds_hi = glm::max(scene.bounds_hi, sphere.center + sphere.radius);
+    scene.spheres.push_back(sphere);
+}
+
+} // namespace drt::gltf
