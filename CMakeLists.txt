@@ -73,8 +73,10 @@ endforeach()
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV} ${DRT_MODULE_CHECKS})
 
 # The host, one concept a file (README "How it works"): app/ (the commands), scene/ (reading
-# glTF), render/ (packing for the kernels, the BVH, the renderer), vk/ (Vulkan), image/ (EXR,
-# PNG), viewer/ (the window).
+# glTF, one file per thing it reads: host/scene/gltf_internal.h lists them), render/ (packing
+# for the kernels, the BVH, the renderer), vk/ (Vulkan), image/ (EXR, PNG), viewer/ (the
+# window).
+file(GLOB DRT_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/scene/*.cpp)
 add_library(drt_core STATIC
   host/app/cli.cpp
   host/app/options.cpp
@@ -94,8 +96,7 @@ add_library(drt_core STATIC
   host/render/motion.cpp
   host/render/renderer.cpp
   host/render/sampler.cpp
-  host/scene/animation.cpp
-  host/scene/gltf.cpp
+  ${DRT_SCENE_SOURCES}
   host/viewer/controls.cpp
   host/viewer/display.cpp
   host/viewer/picking.cpp
