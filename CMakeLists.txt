@@ -120,5 +120,10 @@ add_executable(drt host/app/main.cpp)
 target_compile_options(drt PRIVATE ${DRT_WARNINGS})
 target_link_libraries(drt PRIVATE drt_core)
 
+# tools/bench's yardstick: the same camera rays and BVH traced by scalar C++ on every core.
+add_executable(drt_native tools/native_trace.cpp)
+target_compile_options(drt_native PRIVATE ${DRT_WARNINGS})
+target_link_libraries(drt_native PRIVATE drt_core)
+
 enable_testing()
 add_subdirectory(tests)
