@@ -23,25 +23,29 @@ const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
-// The read-only scene data are texel buffers (16-byte texels, layout.h's bindings), read
-// through the texture path, which on lavapipe gathers all the lanes at once, where a
-// storage-buffer load at an index that differs across lanes runs a scalar loop over them.
-layout(binding = BINDING_NODES) uniform usamplerBuffer node_texels;
-layout(binding = BINDING_TRIANGLES) uniform usamplerBuffer triangle_texels;
-layout(binding = BINDING_NORMALS) uniform usamplerBuffer normal_texels;
-layout(binding = BINDING_SPHERES) uniform usamplerBuffer sphere_texels;
-layout(binding = BINDING_MATERIALS) uniform usamplerBuffer material_texels;
-layout(binding = BINDING_LIGHTS) uniform usamplerBuffer light_texels;
-layout(binding = BINDING_PUNCTUAL) uniform usamplerBuffer punctual_texels;
-layout(binding = BINDING_MOTION_TRACKS) uniform usamplerBuffer track_texels;
-layout(binding = BINDING_MOTION_KEYS) uniform usamplerBuffer key_texels;
-// One uint a record (no gain as a texel buffer, measured), and what the kernels write.
-layout(std430, binding = BINDING_PRIM_INDEX) readonly buffer PrimIndex { uint prim_index[]; };
+// The read-only scene data are storage texel buffers (16-byte texels, layout.h's bindings; the
+// primitive index one uint a texel), read with imageLoad: on lavapipe that is an inline gather
+// of all the lanes, where a storage-buffer load at an index that differs across lanes is a
+// scalar loop over them and a texelFetch calls a sampling function (spilling every live
+// register around the call; README "Speed").
+#define DRT_TABLE(b, name) layout(binding = b, rgba32ui) uniform readonly restrict uimageBuffer name
+DRT_TABLE(BINDING_NODES, node_texels);
+DRT_TABLE(BINDING_TRIANGLES, triangle_texels);
+DRT_TABLE(BINDING_NORMALS, normal_texels);
+DRT_TABLE(BINDING_SPHERES, sphere_texels);
+DRT_TABLE(BINDING_MATERIALS, material_texels);
+DRT_TABLE(BINDING_LIGHTS, light_texels);
+DRT_TABLE(BINDING_PUNCTUAL, punctual_texels);
+DRT_TABLE(BINDING_MOTION_TRACKS, track_texels);
+DRT_TABLE(BINDING_MOTION_KEYS, key_texels);
+#undef DRT_TABLE
+layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
+// What the kernels write.
 layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 
 // Texel k of record i of a table whose records are `stride` texels long.
-#define DRT_TEXEL(table, stride, i, k) texelFetch(table, int((stride) * (i) + (k)))
+#define DRT_TEXEL(table, stride, i, k) imageLoad(table, int((stride) * (i) + (k)))
 
 BvhNode node_at(uint i) {
     uvec4 a = DRT_TEXEL(node_texels, NODE_TEXELS, i, 0u);
@@ -93,6 +97,9 @@ PunctualLight punctual_at(uint i) {
     return PunctualLight(uintBitsToFloat(a.xyz), a.w, b.xyz, b.w, c.xyz, c.w, d.x, d.y, d.z,
                          d.w);
 }
+
+// The primitive at position i of the BVH's leaf order.
+uint prim_at(uint i) { return imageLoad(prim_texels, int(i)).x; }
 
 MotionTrack track_at(uint i) {
     uvec4 a = DRT_TEXEL(track_texels, TRACK_TEXELS, i, 0u);

@@ -107,7 +107,7 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
         if (count > 0u) {
             uint i = 0u;
             do {
-                if (intersect_prim(ray, sh, prim_index[first + i], t_min, from, to, hit) &&
+                if (intersect_prim(ray, sh, prim_at(first + i), t_min, from, to, hit) &&
                     any_hit)
                     return true;
                 ++i;

@@ -25,16 +25,16 @@ using vec4 = glm::vec4;
 #endif
 
 // ---- Descriptor bindings (set 0) -------------------------------------------------------------
-// The uniform globals; uniform texel buffers for all the read-only scene data, which traversal
-// and shading fetch at indices that differ across lanes (BvhNode[], Triangle[], Sphere[], ...),
-// read as 16-byte RGBA32UI texels by bindings.glsl's node_at, stored_triangle, ... (the same
-// bytes as the structs); storage buffers for what the kernels write and the primitive index.
-// lavapipe loads a storage buffer at a per-lane index with a scalar loop over the lanes; a
-// texel fetch gathers them at once (2.35 -> 2.84 M primary rays/s on bench_100k, README
+// The uniform globals; storage texel buffers, read with imageLoad, for all the read-only scene
+// data, which traversal and shading fetch at indices that differ across lanes (BvhNode[],
+// Triangle[], Sphere[], ...): 16-byte RGBA32UI texels read by bindings.glsl's node_at,
+// stored_triangle, ... (the same bytes as the structs), and R32UI for the primitive index;
+// storage buffers for what the kernels write. lavapipe loads a storage buffer at a per-lane
+// index with a scalar loop over the lanes, where an image load gathers them at once (README
 // "Speed").
 DRT_CONST uint BINDING_GLOBALS = 0;    // uniform SceneGlobals
 DRT_CONST uint BINDING_NODES = 1;      // BvhNode[], texel buffer
-DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[]: BVH leaf order -> primitive id
+DRT_CONST uint BINDING_PRIM_INDEX = 2; // uint[] (R32UI texels): BVH leaf order -> primitive id
 DRT_CONST uint BINDING_TRIANGLES = 3;  // Triangle[], texel buffer
 DRT_CONST uint BINDING_NORMALS = 4;    // TriangleNormals[], texel buffer
 DRT_CONST uint BINDING_SPHERES = 5;    // Sphere[], texel buffer

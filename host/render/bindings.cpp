@@ -1,8 +1,9 @@
 // bindings.cpp — what the render kernels bind (shaders/bindings.glsl). The read-only scene
-// data are uniform texel buffers of 16-byte texels: lavapipe gathers a texel fetch for all
-// lanes at once, where a storage-buffer load at a per-lane index is a scalar loop over the
-// lanes (README "Speed"); the accumulation, counters and the primitive index are storage
-// buffers.
+// data are storage texel buffers read with imageLoad: 16-byte texels, and one uint a texel for
+// the primitive index. lavapipe gathers an image load for all lanes at once, inline, where a
+// storage-buffer load at a per-lane index is a scalar loop over the lanes and a texelFetch is
+// a call of a sampling function that spills every live register (README "Speed"); the
+// accumulation and the counters are storage buffers.
 #include "render/bindings.h"
 
 namespace drt {
@@ -10,11 +11,11 @@ namespace drt {
 std::vector<VkDescriptorType> render_bindings() {
     std::vector<VkDescriptorType> b(gpu::BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_TRIANGLES, gpu::BINDING_SPHERES,
-                       gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS, gpu::BINDING_LIGHTS,
-                       gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
+    for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_PRIM_INDEX, gpu::BINDING_TRIANGLES,
+                       gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
+                       gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
                        gpu::BINDING_MOTION_KEYS})
-        b[t] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
 }
 
@@ -32,19 +33,15 @@ std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t fea
     return spec;
 }
 
-template <typename T>
-static vk::Buffer upload(vk::Context& ctx, const std::vector<T>& data, const char* what,
-                         VkBufferUsageFlags usage) {
-    vk::Buffer b(ctx, data.size() * sizeof(T), usage, what);
-    b.upload(data.data(), data.size() * sizeof(T));
-    return b;
-}
-
-// The read-only scene data, as texel buffers (layout.h gives each record's texel count).
+// The read-only scene data, as storage texel buffers (layout.h gives each record's texel
+// count): 16-byte texels, or one uint a texel.
 template <typename T>
 static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
-    static_assert(sizeof(T) % 16 == 0, "a texel buffer holds whole 16-byte texels");
-    return upload(ctx, data, what, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    static_assert(sizeof(T) % 16 == 0 || sizeof(T) == 4, "whole texels: 16 bytes, or one uint");
+    vk::Buffer b(ctx, data.size() * sizeof(T), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, what,
+                 vk::Memory::Device, sizeof(T) == 4 ? vk::UINT_TEXEL_FORMAT : vk::TEXEL_FORMAT);
+    b.upload(data.data(), data.size() * sizeof(T));
+    return b;
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
@@ -54,8 +51,7 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
         vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "globals");
     b[gpu::BINDING_GLOBALS].upload(&globals, sizeof(globals));
     b[gpu::BINDING_NODES] = texels(ctx, flat.nodes, "BVH nodes");
-    b[gpu::BINDING_PRIM_INDEX] = upload(ctx, flat.prim_index, "BVH primitive index",
-                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    b[gpu::BINDING_PRIM_INDEX] = texels(ctx, flat.prim_index, "BVH primitive index");
     b[gpu::BINDING_TRIANGLES] = texels(ctx, flat.triangles, "triangles");
     b[gpu::BINDING_NORMALS] = texels(ctx, flat.normals, "normals");
     b[gpu::BINDING_SPHERES] = texels(ctx, flat.spheres, "spheres");

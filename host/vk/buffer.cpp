@@ -17,7 +17,7 @@ static uint32_t find_memory(const Context& ctx, uint32_t type_bits, VkMemoryProp
 }
 
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-               Memory kind)
+               Memory kind, VkFormat texel_format)
     : ctx_(&ctx), size_(size < 16 ? 16 : (size + 15) / 16 * 16) {
     const VkPhysicalDeviceLimits& limits = ctx.properties.limits;
     auto fits = [&](VkBufferUsageFlags kind, VkDeviceSize limit, const char* per) {
@@ -28,9 +28,11 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
                         " (a smaller scene or image fits)");
     };
     fits(VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, limits.maxStorageBufferRange, "storage buffer");
-    fits(VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
-         VkDeviceSize(limits.maxTexelBufferElements) * 16, "texel buffer"); // 16-byte texels
-    const bool texels = usage & VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    const VkBufferUsageFlags texel_usage =
+        VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+    fits(texel_usage,
+         VkDeviceSize(limits.maxTexelBufferElements) * texel_bytes(texel_format), "texel buffer");
+    const bool texels = usage & texel_usage;
     // A failure part-way leaves no Vulkan object behind: the destructor of a constructor that
     // throws never runs.
     try {
@@ -67,7 +69,7 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const 
         if (texels) {
             VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
             vi.buffer = buffer_;
-            vi.format = TEXEL_FORMAT;
+            vi.format = texel_format;
             vi.range = VK_WHOLE_SIZE;
             check(vkCreateBufferView(ctx.device, &vi, nullptr, &view_), "vkCreateBufferView");
         }

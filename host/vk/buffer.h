@@ -1,9 +1,9 @@
-// buffer.h — storage, uniform and uniform texel buffers. Memory is device-local; when that
-// memory is also host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly,
-// otherwise uploads and downloads go through a staging buffer. A buffer made with
-// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT also has a view over all of it in TEXEL_FORMAT (four
-// uints a texel, so any 16-byte record's bits come through intact; floats by uintBitsToFloat),
-// which a shader reads with texelFetch from a GLSL usamplerBuffer.
+// buffer.h — storage, uniform and texel buffers. Memory is device-local; when that memory is
+// also host-visible (lavapipe, resizable-BAR GPUs) it is mapped and written directly, otherwise
+// uploads and downloads go through a staging buffer. A buffer made with a texel-buffer usage
+// also has a view over all of it, in TEXEL_FORMAT (four uints a texel, so any 16-byte record's
+// bits come through intact; floats by uintBitsToFloat) or UINT_TEXEL_FORMAT, which a shader
+// reads with imageLoad (storage) or texelFetch (uniform).
 #pragma once
 
 #include "vk/context.h"
@@ -19,14 +19,19 @@ enum class Memory {
 };
 
 constexpr VkFormat TEXEL_FORMAT = VK_FORMAT_R32G32B32A32_UINT;
+// One uint a texel (the BVH's primitive index).
+constexpr VkFormat UINT_TEXEL_FORMAT = VK_FORMAT_R32_UINT;
+constexpr VkDeviceSize texel_bytes(VkFormat f) { return f == UINT_TEXEL_FORMAT ? 4 : 16; }
 
 class Buffer {
 public:
     Buffer() = default;
     // `what` names the buffer in errors ("triangles", ...). A zero size is rounded up to 16 so
     // every binding is valid even when the scene has none of that primitive.
+    // A texel buffer (uniform or storage) gets a view of texel_format (TEXEL_FORMAT or
+    // UINT_TEXEL_FORMAT).
     Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const std::string& what,
-           Memory memory = Memory::Device);
+           Memory memory = Memory::Device, VkFormat texel_format = TEXEL_FORMAT);
     ~Buffer();
     Buffer(Buffer&& other) noexcept;
     Buffer& operator=(Buffer&& other) noexcept;

@@ -80,7 +80,8 @@ void ComputePipeline::bind_buffer(uint32_t binding, const Buffer& buffer) {
     w.descriptorCount = 1;
     w.descriptorType = bindings_.at(binding);
     VkBufferView view = buffer.view();
-    if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+    if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER ||
+        w.descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER) {
         if (!view) throw Error("binding " + std::to_string(binding) + " needs a texel buffer");
         w.pTexelBufferView = &view;
     } else {
