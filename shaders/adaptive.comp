@@ -177,6 +177,7 @@ vec3 resolve(uint x, uint y) {
 }
 
 void main() {
+    load_globals();
     uint id = params.first + gl_GlobalInvocationID.x;
     if (id >= params.count) return;
     if (KERNEL == ADAPTIVE_TRACE_COARSE) {

@@ -22,7 +22,12 @@ const bool HAS_THIN_LENS = (FEATURES & FEATURE_THIN_LENS) != 0u;
 const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 
-layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals; };
+layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals_ubo; };
+// The per-render constants, copied once from the uniform buffer by load_globals(), the first
+// statement of every kernel's main(): on lavapipe a uniform read inside any branch or loop is
+// a gather of one address for all the lanes, a read before any is one scalar load.
+SceneGlobals globals;
+void load_globals() { globals = globals_ubo; }
 // The read-only scene data are storage texel buffers (16-byte texels, layout.h's bindings; the
 // primitive index one uint a texel), read with imageLoad: on lavapipe that is an inline gather
 // of all the lanes, where a storage-buffer load at an index that differs across lanes is a

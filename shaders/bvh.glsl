@@ -74,7 +74,9 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     // "Loops on lavapipe"). ref 0 means nothing is left: node 0 is the root, never a child, so
     // no other reference is 0 (and the root's is not: a leaf root has count > 0, an inner
     // root has children from node 1).
-    uint stack[BVH_STACK_SIZE];
+    // One slot more than the deepest tree needs: the push below stores unconditionally at sp,
+    // which is then one above the top (a free slot) whenever it is not a real push.
+    uint stack[BVH_STACK_SIZE + 1u];
     uint sp = 0u;
     uint ref = node_ref(root);
     do {
@@ -84,23 +86,19 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
             BvhNode n1 = node_at(first + 1u);
             float d0 = intersect_box(ray.origin, inv_dir, n0.lo, n0.hi, hit.t);
             float d1 = intersect_box(ray.origin, inv_dir, n1.lo, n1.hi, hit.t);
-            uint r0 = node_ref(n0);
-            uint r1 = node_ref(n1);
-            if (d0 > d1) {
-                float td = d0;
-                d0 = d1;
-                d1 = td;
-                uint tr = r0;
-                r0 = r1;
-                r1 = tr;
-            }
-            if (d0 == BOX_MISSED) {
-                ref = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u; // pop (the read stays in bounds)
-                sp = max(sp, 1u) - 1u;
-            } else {
-                ref = r0;
-                if (d1 != BOX_MISSED) stack[sp++] = r1;
-            }
+            // Nearer child next, the farther one pushed when it is hit too, or a pop when
+            // neither is. Written with selects and an unconditional store: on lavapipe a store
+            // under a data-dependent condition is a branch per lane, a select is one blend.
+            bool swap = d0 > d1;
+            float near = swap ? d1 : d0;
+            float far = swap ? d0 : d1;
+            uint r_near = swap ? node_ref(n1) : node_ref(n0);
+            uint r_far = swap ? node_ref(n0) : node_ref(n1);
+            bool missed = near == BOX_MISSED;
+            uint top = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u; // the read stays in bounds
+            stack[min(sp, BVH_STACK_SIZE)] = r_far;
+            ref = missed ? top : r_near;
+            sp = missed ? max(sp, 1u) - 1u : (far != BOX_MISSED ? sp + 1u : sp);
         } while ((ref & NODE_REF_COUNT_MASK) == 0u && ref != 0u);
         uint first = ref >> NODE_REF_COUNT_BITS;
         uint count = ref & NODE_REF_COUNT_MASK; // 0 when nothing is left

@@ -103,14 +103,21 @@ bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min
 // Ray Traversal", JCGT 2013) so that rounding never culls a box whose contents the watertight
 // triangle test would hit, e.g. a ray through the shared edge of two leaves' triangles.
 // inv_dir has no zero-division NaNs (see safe_inverse). Returns the entry t, or BOX_MISSED.
+// Written with selects rather than min/max: no operand can be NaN here, but the compiler cannot
+// know, and lavapipe's NaN-correct float min/max cost a compare and a blend each on top.
 float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
     vec3 t0 = (lo - org) * inv_dir;
     vec3 t1 = (hi - org) * inv_dir;
-    vec3 tn = min(t0, t1);
-    vec3 tf = max(t0, t1);
-    float t_near = max(max(tn.x, tn.y), max(tn.z, 0.0));
-    float t_far = min(min(tf.x, tf.y), tf.z) * 1.0000004;
-    return t_near <= min(t_far, t_max) ? t_near : BOX_MISSED;
+    bvec3 lt = lessThan(t0, t1);
+    vec3 tn = mix(t1, t0, lt);
+    vec3 tf = mix(t0, t1, lt);
+    float t_near = tn.x > tn.y ? tn.x : tn.y;
+    t_near = t_near > tn.z ? t_near : tn.z;
+    t_near = max(t_near, 0.0);
+    float t_far = tf.x < tf.y ? tf.x : tf.y;
+    t_far = (t_far < tf.z ? t_far : tf.z) * 1.0000004;
+    t_far = t_far < t_max ? t_far : t_max;
+    return t_near <= t_far ? t_near : BOX_MISSED;
 }
 
 // 1/d with zero components replaced by a huge finite value of the right sign, so that

@@ -15,6 +15,7 @@ layout(push_constant) uniform Push { DispatchParams params; };
 #include "integrate.glsl"
 
 void main() {
+    load_globals();
     uvec2 px = gl_GlobalInvocationID.xy + uvec2(params.tile_x, params.tile_y);
     if (px.x >= globals.width || px.y >= globals.height) return;
     uint pixel = px.y * globals.width + px.x;

@@ -12,6 +12,7 @@ layout(std430, binding = BINDING_COUNT) readonly buffer Cases { FilmCase cases[]
 layout(std430, binding = BINDING_COUNT + 1) writeonly buffer Results { FilmResult results[]; };
 
 void main() {
+    load_globals();
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     FilmCase c = cases[i];

@@ -11,6 +11,7 @@ layout(std430, binding = BINDING_COUNT) readonly buffer Cases { IntersectCase ca
 layout(std430, binding = BINDING_COUNT + 1) writeonly buffer Results { IntersectResult results[]; };
 
 void main() {
+    load_globals();
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     IntersectCase c = cases[i];

@@ -11,6 +11,7 @@ layout(std430, binding = BINDING_COUNT) readonly buffer Cases { SampleCase cases
 layout(std430, binding = BINDING_COUNT + 1) writeonly buffer Results { SampleResult results[]; };
 
 void main() {
+    load_globals();
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     SampleCase c = cases[i];

@@ -12,6 +12,7 @@ layout(std430, binding = BINDING_COUNT) readonly buffer Cases { TraverseCase cas
 layout(std430, binding = BINDING_COUNT + 1) writeonly buffer Results { TraverseResult results[]; };
 
 void main() {
+    load_globals();
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     Ray ray = Ray(cases[i].origin.xyz, cases[i].dir.xyz, 0.0);
