@@ -23,6 +23,9 @@ Conventions of the conversion (DESIGN.md on drt's side, Mitsuba 3's plugin docs 
 - camera: yfov -> `perspective` / `thinlens` fov (degrees) with fov_axis "y", to_world =
   look_at(eye, target, +Y); apertureRadius/focusDistance -> aperture_radius/focus_distance;
 - background rgb -> `constant` emitter;
+- a moving sphere (moving_sphere: centre linear from c0 at t = 0 to c1 at t = 1, glTF
+  translation keys, camera shutter in extras) has no Mitsuba 3 equivalent (no animated
+  shapes): to_mitsuba(time=t) places it at time t, and a caller averages renders over t;
 - film `hdrfilm` rgb, `box` reconstruction filter; integrator `path`, max_depth = B + 1,
   hide_emitters false.
 """
@@ -46,6 +49,7 @@ class Scene:
         self.lights = []      # dicts
         self.camera = None
         self.background = None
+        self.motion = {}      # shape index -> the centre at t = 1 (moving_sphere)
         self.expect_mismatch = None  # a reason: the scene is informational (a known difference)
 
     # ---- description -------------------------------------------------------------------
@@ -65,6 +69,11 @@ class Scene:
     def sphere(self, centre, radius, mat):
         self.shapes.append(("sphere", centre, radius, mat))
 
+    def moving_sphere(self, centre0, centre1, radius, mat):
+        """A sphere whose centre goes linearly from centre0 (t = 0) to centre1 (t = 1)."""
+        self.motion[len(self.shapes)] = list(centre1)
+        self.sphere(centre0, radius, mat)
+
     def mesh(self, positions, indices, normals, mat):
         """Triangles (counter-clockwise front) with per-vertex shading normals."""
         self.shapes.append(("mesh", positions, indices, normals, mat))
@@ -81,8 +90,9 @@ class Scene:
         self.lights.append(dict(kind="spot", position=position, target=target,
                                 intensity=intensity, inner=inner, outer=outer, color=color))
 
-    def set_camera(self, eye, target, yfov=0.7, aperture=0.0, focus=None):
-        self.camera = dict(eye=eye, target=target, yfov=yfov, aperture=aperture, focus=focus)
+    def set_camera(self, eye, target, yfov=0.7, aperture=0.0, focus=None, shutter=None):
+        self.camera = dict(eye=eye, target=target, yfov=yfov, aperture=aperture, focus=focus,
+                           shutter=shutter)
 
     # ---- glTF (drt) ----------------------------------------------------------------------
     def write_gltf(self, path):
@@ -102,7 +112,9 @@ class Scene:
             elif s[0] == "mesh":
                 g.node(nm, g.mesh(nm, s[1], s[2], mats[s[4]], normals=s[3]))
             else:
-                g.sphere(nm, list(s[1]), s[2], mats[s[3]])
+                node = g.sphere(nm, list(s[1]), s[2], mats[s[3]])
+                if i in self.motion:
+                    g.animate_translation(node, [0.0, 1.0], [list(s[1]), self.motion[i]])
         for i, l in enumerate(self.lights):
             nm = "%s%d" % (l["kind"], i)
             rot = None
@@ -112,13 +124,15 @@ class Scene:
                        intensity=l["intensity"], inner=l.get("inner"), outer=l.get("outer"))
         c = self.camera
         g.camera("camera", list(c["eye"]), list(c["target"]), yfov=c["yfov"],
-                 aspect=self.width / self.height, aperture=c["aperture"], focus=c["focus"])
+                 aspect=self.width / self.height, aperture=c["aperture"], focus=c["focus"],
+                 shutter=c.get("shutter"))
         if self.background is not None:
             g.background(self.background)
         g.write(path)
 
     # ---- Mitsuba 3 -----------------------------------------------------------------------
-    def to_mitsuba(self, mi, spp, max_bounces, mesh_dir, seed=0):
+    def to_mitsuba(self, mi, spp, max_bounces, mesh_dir, seed=0, time=0.0):
+        """The Mitsuba scene dict; moving spheres are placed where they are at `time`."""
         T = mi.ScalarTransform4f
         os.makedirs(mesh_dir, exist_ok=True)
 
@@ -197,7 +211,10 @@ class Scene:
                 faces = [(idx[k], idx[k + 1], idx[k + 2]) for k in range(0, len(idx), 3)]
                 d[nm] = attach(obj(nm, s[1], faces, s[3]), s[4])
             else:
-                d[nm] = attach({"type": "sphere", "center": [float(x) for x in s[1]],
+                centre = s[1]
+                if i in self.motion:
+                    centre = [s[1][k] + time * (self.motion[i][k] - s[1][k]) for k in range(3)]
+                d[nm] = attach({"type": "sphere", "center": [float(x) for x in centre],
                                 "radius": float(s[2])}, s[3])
         for i, l in enumerate(self.lights):
             nm = "%s%d" % (l["kind"], i)
