@@ -110,7 +110,7 @@ def penumbra():
     _floor(s)
     _light(s, 1.2, 2.2, 6.0, colour=(1.0, 1.0, 1.0))
     s.sphere([0.0, 0.9, 0.0], 0.35, s.material("occluder", (0.6, 0.5, 0.4)))
-    s.set_camera([0, 2.6, 2.6], [0, 0.2, 0], yfov=0.75)
+    s.set_camera([0, 3.0, 2.2], [0, 0.3, 0], yfov=0.75)
     return s
 
 
