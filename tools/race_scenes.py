@@ -120,10 +120,10 @@ def dof():
     _floor(s, size=12.0, col=(0.6, 0.6, 0.6))
     cols = [(0.8, 0.2, 0.2), (0.9, 0.6, 0.1), (0.2, 0.7, 0.3), (0.2, 0.4, 0.9), (0.6, 0.2, 0.8)]
     for i, c in enumerate(cols):
-        s.sphere([-1.6 + 0.8 * i, 0.35, 1.5 - 1.5 * i], 0.35, s.material("ball%d" % i, c))
+        s.sphere([-1.0 + 0.5 * i, 0.35, 1.5 - 1.5 * i], 0.35, s.material("ball%d" % i, c))
     s.background = (0.8, 0.9, 1.0)
     # Camera at z = 4.5 looking at the middle ball (z = -1.5) along -Z: focus 6.0 on its plane.
-    s.set_camera([0, 0.8, 4.5], [0, 0.35, -1.5], yfov=0.6, aperture=0.15, focus=6.0)
+    s.set_camera([0, 0.8, 4.5], [0, 0.35, -1.5], yfov=0.9, aperture=0.15, focus=6.0)
     return s
 
 
@@ -148,7 +148,7 @@ def motion():
               "4 bounces", bounces=(4,))
     _floor(s)
     _light(s, 1.2, 2.5, 8.0)
-    s.moving_sphere([-0.9, 0.35, 0.3], [0.5, 0.35, 0.3], 0.35,
+    s.moving_sphere([-0.9, 0.35, 0.3], [-0.1, 0.35, 0.3], 0.35,
                     s.material("moving", (0.2, 0.4, 0.9)))
     s.sphere([0.6, 0.4, -0.8], 0.4, s.material("still", (0.8, 0.3, 0.1)))
     s.set_camera([0, 1.3, 3.5], [0, 0.4, 0], yfov=0.7, shutter=(0.0, 1.0))
