@@ -142,7 +142,8 @@ def render_spec(spec_path, out):
                                            seed=seed * slices + k)) / slices
     t3 = time.time()
     mi.Bitmap(np.ascontiguousarray(img, dtype=np.float32)).write(out + ".exr")
-    np.save(out + ".npy", np.asarray(img, dtype=np.float32))
+    np.save(out + ".tmp.npy", np.asarray(img, dtype=np.float32))
+    os.replace(out + ".tmp.npy", out + ".npy")  # whole or absent: callers cache by existence
     t4 = time.time()
     print(json.dumps({"import": t1 - t0, "load": t2 - t1, "render": t3 - t2, "write": t4 - t3,
                       "mitsuba": mi.__version__}))
