@@ -172,83 +172,114 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
     return result;
 }
 
-// Radiance arriving along `ray`. `rays` counts every ray traced (shadow rays included).
-vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
-    vec3 L = vec3(0.0);
-    vec3 beta = vec3(1.0);
-    bool specular = true; // the previous vertex was the camera or a specular lobe: no MIS
-    float prev_pdf = 0.0; // solid-angle pdf of the diffuse direction that led here
-    vec3 prev_p = ray.origin;
-    uint from = NONE; // the primitive the ray leaves
-    for (uint depth = 0u;; ++depth) {
-        Hit hit;
-        rays++;
-        if (!trace_closest(ray, 0.0, FAR, from, hit)) {
-            L += beta * globals.background.rgb;
-            break;
-        }
-        SurfaceHit sh = surface_at(ray, hit);
-        Material m = material_at(sh.material);
-        bool front = dot(ray.dir, sh.ng) < 0.0;
-        vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
-        vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside
-        // Diffuse and metal: the shading normal turned to face the incoming ray (docs/conventions.md).
-        // It differs from ns only where the ray passes between the shading and the geometric
-        // tangent planes (grazing, near the silhouette of a smooth mesh).
-        vec3 nv = dot(sh.ns, ray.dir) < 0.0 ? sh.ns : -sh.ns;
+// A path being traced: the ray to follow next and what the path has gathered so far.
+struct Path {
+    Ray ray;
+    vec3 L;         // radiance gathered so far
+    vec3 beta;      // throughput from the camera to the ray's origin
+    float prev_pdf; // solid-angle pdf of the non-specular direction that led here
+    vec3 prev_p;    // where the ray left from (the MIS of an emitter it hits)
+    uint from;      // the primitive the ray leaves (NONE: the camera)
+    uint depth;     // scattering events so far
+    bool specular;  // the previous vertex was the camera or a specular lobe: no MIS
+    bool alive;     // false once the path has ended; L is then its radiance
+};
 
-        if (HAS_AREA_LIGHTS && sh.light != NONE &&
-            (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
-            float w = 1.0;
-            if (!specular && LIGHT_SAMPLES > 0u)
-                w = power_heuristic(prev_pdf, float(LIGHT_SAMPLES) *
-                                                  area_light_pdf(sh.light, hit.prim, prev_p, sh.p,
-                                                                 ray.time));
-            L += beta * m.emission.rgb * w;
-        }
-        if (depth >= globals.max_bounces) break;
+Path begin_path(Ray ray) {
+    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, NONE, 0u, true, true);
+}
 
-        uint lobe = choose_lobe(m, next_1d(s));
-        bool glass = HAS_GLASS && lobe == LOBE_GLASS;
-        bool metal = HAS_METAL && lobe == LOBE_METAL;
-        vec3 mirror = reflect(ray.dir, nv);
-        // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
-        // perfect mirror and glass are followed along their sampled direction only. One call
-        // site for both lobes (bindings.glsl, "Loops on lavapipe").
-        if (!glass && (!metal || m.roughness > 0.0))
-            L += beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal, mirror,
-                                     m.roughness, ray.time, hit.prim, s, rays);
-        vec3 dir;
-        vec3 weight;
-        if (glass) {
-            if (!scatter_glass(m, ray.dir, ns, front, s, dir, weight)) break;
-            specular = true;
-        } else if (metal) {
-            if (!scatter_metal(m, ray.dir, nv, s, dir, weight)) break;
-            specular = m.roughness <= 0.0;
-            prev_pdf = specular ? 0.0 : fuzz_pdf(dir, mirror, m.roughness);
-        } else {
-            dir = cosine_hemisphere(nv, next_2d(s));
-            float cos_o = dot(dir, nv);
-            if (cos_o <= 0.0) break;
-            weight = m.base_color.rgb;
-            prev_pdf = cos_o / PI;
-            specular = false;
-        }
-        beta *= weight;
-        if (depth + 1u >= ROULETTE_DEPTH) {
-            float q = min(max3(beta), 0.95);
-            if (next_1d(s) >= q) break;
-            beta /= q;
-        }
-        if (max3(beta) <= 0.0) break;
-        prev_p = sh.p;
-        from = hit.prim;
-        // Leave on the side the new direction goes: transmission crosses the surface.
-        ray.origin = offset_ray(sh.p, sh.p_err, dot(dir, ng) > 0.0 ? ng : -ng);
-        ray.dir = dir;
+// One vertex of the path: the ray's nearest hit, what it emits, next-event estimation there,
+// then the next direction (or the end of the path). `rays` counts every ray traced (shadow
+// rays included). A kernel calls this in its loop until the path ends, so that on lavapipe a
+// lane whose path has ended can start its next sample at once (render.comp) instead of waiting,
+// masked, for the longest path of its subgroup.
+void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
+    Ray ray = path.ray;
+    Hit hit;
+    rays++;
+    if (!trace_closest(ray, 0.0, FAR, path.from, hit)) {
+        path.L += path.beta * globals.background.rgb;
+        path.alive = false;
+        return;
     }
-    return L;
+    SurfaceHit sh = surface_at(ray, hit);
+    Material m = material_at(sh.material);
+    bool front = dot(ray.dir, sh.ng) < 0.0;
+    vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
+    vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside
+    // Diffuse and metal: the shading normal turned to face the incoming ray (docs/conventions.md).
+    // It differs from ns only where the ray passes between the shading and the geometric
+    // tangent planes (grazing, near the silhouette of a smooth mesh).
+    vec3 nv = dot(sh.ns, ray.dir) < 0.0 ? sh.ns : -sh.ns;
+
+    if (HAS_AREA_LIGHTS && sh.light != NONE &&
+        (front || (m.flags & MATERIAL_DOUBLE_SIDED) != 0u)) {
+        float w = 1.0;
+        if (!path.specular && LIGHT_SAMPLES > 0u)
+            w = power_heuristic(path.prev_pdf,
+                                float(LIGHT_SAMPLES) * area_light_pdf(sh.light, hit.prim,
+                                                                      path.prev_p, sh.p, ray.time));
+        path.L += path.beta * m.emission.rgb * w;
+    }
+    if (path.depth >= globals.max_bounces) {
+        path.alive = false;
+        return;
+    }
+
+    uint lobe = choose_lobe(m, next_1d(s));
+    bool glass = HAS_GLASS && lobe == LOBE_GLASS;
+    bool metal = HAS_METAL && lobe == LOBE_METAL;
+    vec3 mirror = reflect(ray.dir, nv);
+    // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
+    // perfect mirror and glass are followed along their sampled direction only. One call
+    // site for both lobes (bindings.glsl, "Loops on lavapipe").
+    if (!glass && (!metal || m.roughness > 0.0))
+        path.L += path.beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal,
+                                           mirror, m.roughness, ray.time, hit.prim, s, rays);
+    vec3 dir = vec3(0.0);
+    vec3 weight = vec3(0.0);
+    bool scattered;
+    if (glass) {
+        scattered = scatter_glass(m, ray.dir, ns, front, s, dir, weight);
+        path.specular = true;
+    } else if (metal) {
+        scattered = scatter_metal(m, ray.dir, nv, s, dir, weight);
+        path.specular = m.roughness <= 0.0;
+        path.prev_pdf = path.specular ? 0.0 : fuzz_pdf(dir, mirror, m.roughness);
+    } else {
+        dir = cosine_hemisphere(nv, next_2d(s));
+        float cos_o = dot(dir, nv);
+        scattered = cos_o > 0.0;
+        weight = m.base_color.rgb;
+        path.prev_pdf = cos_o / PI;
+        path.specular = false;
+    }
+    path.beta *= weight;
+    path.depth++;
+    if (path.depth >= ROULETTE_DEPTH) {
+        float q = min(max3(path.beta), 0.95);
+        scattered = scattered && next_1d(s) < q;
+        path.beta /= q;
+    }
+    if (!scattered || !(max3(path.beta) > 0.0)) {
+        path.alive = false;
+        return;
+    }
+    path.prev_p = sh.p;
+    path.from = hit.prim;
+    // Leave on the side the new direction goes: transmission crosses the surface.
+    path.ray.origin = offset_ray(sh.p, sh.p_err, dot(dir, ng) > 0.0 ? ng : -ng);
+    path.ray.dir = dir;
+}
+
+// Radiance arriving along `ray`: one path, traced to its end.
+vec3 radiance(Ray ray, inout Sampler s, inout uint rays) {
+    Path path = begin_path(ray);
+    do {
+        path_vertex(path, s, rays);
+    } while (path.alive);
+    return path.L;
 }
 
 #endif

@@ -29,32 +29,55 @@ void main() {
     uint done = 0u;
     uint cut = 0u;
     bool stopped = false;
-    // Tested at the bottom (bindings.glsl, "Loops on lavapipe"): a loop tested at the top runs
-    // its whole body once more, masked, when the test fails, and this body is the renderer.
+    // One path vertex an iteration, and a lane whose path ends starts its next sample in the
+    // next iteration ("path regeneration"): on lavapipe a subgroup's lanes run in step and
+    // every iteration costs all of them, so a lane that waited, masked, for the longest path of
+    // its subgroup would waste a third of the bounce loop at 8 bounces. The loop tests at the
+    // bottom (bindings.glsl, "Loops on lavapipe").
     uint index = first;
+    Sampler s;
+    Path path;
+    path.alive = false;
+    uint path_rays = 0u;
     if (index < last) do {
-        Sampler s = make_sampler(pixel, index, globals.seed, globals.strata, globals.strata_x,
-                                 globals.strata_y);
-        uint sample_rays = 0u;
-        vec3 L = radiance(camera_sample(vec2(px) + next_pixel_2d(s), s), s, sample_rays);
-        // A NaN or infinite sample would poison the pixel for good; it marks a bug, and is
-        // dropped (counted as black) rather than kept.
-        if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
-        bool keep = true;
-        if (loop_limit_reached()) {
-            // The sample may be wrong: drop it and stop, unless it is the first of a round in
-            // which the host asks to keep it (it alone needs more than the limit).
-            stopped = true;
-            keep = params.keep_cut != 0u && done == 0u;
-            if (keep) cut++;
+        if (!path.alive) {
+            s = make_sampler(pixel, index, globals.seed, globals.strata, globals.strata_x,
+                             globals.strata_y);
+            path = begin_path(camera_sample(vec2(px) + next_pixel_2d(s), s));
+            path_rays = 0u;
         }
-        if (keep) {
-            add_sample(sum, L);
-            done++;
-            rays += sample_rays;
+        path_vertex(path, s, path_rays);
+        if (!path.alive) {
+            vec3 L = path.L;
+            // A NaN or infinite sample would poison the pixel for good; it marks a bug, and
+            // is dropped (counted as black) rather than kept.
+            if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
+            bool keep = true;
+            if (loop_limit_reached()) {
+                // The sample may be wrong: drop it and stop, unless it is the first of a round
+                // in which the host asks to keep it (it alone needs more than the limit).
+                stopped = true;
+                keep = params.keep_cut != 0u && done == 0u;
+                if (keep) cut++;
+            }
+            if (keep) {
+                add_sample(sum, L);
+                done++;
+                rays += path_rays;
+            }
+            ++index;
         }
-        ++index;
     } while (index < last && !stopped);
+    // The limit can also end the loop in the middle of a path. A round that must keep a
+    // pixel's first sample keeps what that path has gathered so far.
+    if (path.alive && params.keep_cut != 0u && done == 0u) {
+        vec3 L = path.L;
+        if (any(isnan(L)) || any(isinf(L))) L = vec3(0.0);
+        add_sample(sum, L);
+        done++;
+        cut++;
+        rays += path_rays;
+    }
     if (done > 0u) accumulate(pixel, sum, done);
     if (first + done < last) atomicAdd(stats[STAT_PIXELS_BEHIND], 1u);
     if (done == 0u && first < last) atomicAdd(stats[STAT_PIXELS_STUCK], 1u);

@@ -20,8 +20,11 @@ namespace drt {
 // Tile of one dispatch: 256 x 256 pixels = 1024 workgroups of 8 x 8, enough to fill a GPU's
 // or lavapipe's threads, small enough that a dispatch of a few samples stays short.
 constexpr uint32_t TILE = 256;
-// Wall time a pass aims at: short enough for progress reports and watchdogs.
-constexpr double PASS_TARGET_SECONDS = 0.5;
+// Wall time a pass aims at: short enough for progress reports, interruption and watchdogs,
+// long enough that a pixel gets several samples a pass where it can, so the kernel's lanes
+// have a next sample to start when their path ends (render.comp; about 7 % at 8 bounces on the
+// default scene at 128 x 128 with long passes).
+constexpr double PASS_TARGET_SECONDS = 1.0;
 
 gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
                                const RenderSettings& settings) {
