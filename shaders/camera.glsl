@@ -19,7 +19,7 @@ Ray camera_ray(vec2 film, vec2 lens_u, float time) {
     vec3 forward = globals.camera_forward.xyz;
     vec3 origin = globals.camera_position.xyz;
     if (HAS_MOTION && globals.camera_motion != NONE) { // the camera's node moves too
-        Affine m = motion_at(globals.camera_motion, time);
+        Affine m = pose(globals.camera_motion, time);
         origin = transform_point(m, origin);
         right = normalize(transform_vector(m, right));
         up = normalize(transform_vector(m, up));
@@ -47,6 +47,7 @@ Ray camera_sample(vec2 film, inout Sampler s) {
     vec2 lens = HAS_THIN_LENS ? next_2d(s) : vec2(0.5);
     float time = globals.shutter_open;
     if (HAS_MOTION) time = mix(globals.shutter_open, globals.shutter_close, next_1d(s));
+    pose_tracks(time); // every ray of the path sees the scene at this time
     return camera_ray(film, lens, time);
 }
 

@@ -111,7 +111,7 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
             TriangleNormals tn = normals_at(hit.prim);
             vec3 n = b0 * tn.n0.xyz + hit.bary.x * tn.n1.xyz + hit.bary.y * tn.n2.xyz;
             if (HAS_MOTION && tri.motion != NONE)
-                n = transform_normal(motion_at(tri.motion, ray.time), n);
+                n = transform_normal(pose(tri.motion, ray.time), n);
             if (dot(n, n) > 0.0) sh.ns = normalize(n);
             if (dot(sh.ns, sh.ng) < 0.0) sh.ns = -sh.ns;
         }

@@ -65,7 +65,9 @@ DRT_CONST uint SPEC_FEATURES = 0;
 DRT_CONST uint SPEC_SAMPLER = 1;
 DRT_CONST uint SPEC_LIGHT_SAMPLES = 2; // area-light samples per diffuse hit; 0: BSDF sampling only
 DRT_CONST uint SPEC_LOOP_LIMITED = 3; // 1 where loops stop after a fixed count (lavapipe)
-DRT_CONST uint SPEC_RENDER_COUNT = 4;  // the constants both render kernels take
+DRT_CONST uint SPEC_MOTION_POSES = 4;  // tracks whose poses a path holds (motion.glsl)
+DRT_CONST uint SPEC_RENDER_COUNT = 5;  // the constants both render kernels take
+DRT_CONST uint MOTION_POSES_MAX = 4;   // more tracks than this: searched per access
 DRT_CONST uint SPEC_ADAPTIVE_KERNEL = SPEC_RENDER_COUNT; // adaptive.comp: its ADAPTIVE_* mode
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.

@@ -140,7 +140,7 @@ LightSample sample_punctual(uint i, vec3 p, float time) {
     LightSample ls;
     ls.prim = NONE;
     if (HAS_MOTION && l.motion != NONE) {
-        Affine m = motion_at(l.motion, time);
+        Affine m = pose(l.motion, time);
         l.position = transform_point(m, l.position);
         l.direction = normalize(transform_vector(m, l.direction));
     }

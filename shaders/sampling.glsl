@@ -5,7 +5,8 @@
 //  - regular:  pixel positions on the n x n grid ((p + 0.5)/n, (q + 0.5)/n); other dimensions
 //              stratified as for jittered, so only the pixel pattern differs;
 //  - jittered: every 2D dimension pair is stratified into strata_x x strata_y cells, one
-//              uniform point per cell (Shirley 10.11.1). The cell of sample s is a per-pixel,
+//              point per cell (Shirley 10.11.1), placed correlated multi-jittered (Kensler
+//              2013) so each dimension alone is stratified too. The cell of sample s is a per-pixel,
 //              per-dimension random permutation of s (Kensler, "Correlated Multi-Jittered
 //              Sampling", 2013), so frames that add a few samples at a time still visit each
 //              cell once per `strata` samples, and the light / lens / time cells are shuffled
@@ -84,10 +85,23 @@ uint stratum(Sampler s) {
     return permute(s.index % s.strata, s.strata, key);
 }
 
+// Correlated multi-jittered (Kensler 2013, listing 4): the epoch's samples take the
+// strata_x x strata_y cells in a permuted order (stratum), and within its cell a sample sits in
+// the sub-column that a permutation of its row gives and the sub-row that a permutation of its
+// column gives. So the samples are stratified in 2D and also in each dimension alone, into
+// `strata` intervals ("n-rooks"), where plain jittered samples share a column's 1/strata_x of x:
+// what a soft shadow's edge, which varies along one direction, needs (tools/race, penumbra).
 vec2 jittered_2d(Sampler s) {
     uint cell = stratum(s);
-    uvec2 c = uvec2(cell % s.strata_x, cell / s.strata_x);
-    return (vec2(c) + random_2d(s)) / vec2(s.strata_x, s.strata_y);
+    uint m = s.strata_x;
+    uint n = s.strata_y;
+    uvec2 c = uvec2(cell % m, cell / m);
+    uint key = hash4(s.pixel, s.dim, s.seed, (s.index / s.strata) ^ 0x68e31da4u);
+    uint sx = permute(c.x, m, key * 0xa511e9b3u);
+    uint sy = permute(c.y, n, key * 0x63d83595u);
+    vec2 j = random_2d(s);
+    return vec2((float(c.x) + (float(sy) + j.x) / float(n)) / float(m),
+                (float(c.y) + (float(sx) + j.y) / float(m)) / float(n));
 }
 
 // 1D stratified: `strata` intervals, one sample in each per epoch.

@@ -44,8 +44,8 @@ static std::string mib(uint64_t bytes) {
 }
 
 AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& render_buffers,
-                                 uint32_t features, uint32_t light_samples, uint32_t width,
-                                 uint32_t height, const AdaptiveSettings& settings)
+                                 std::vector<uint32_t> spec, uint32_t width, uint32_t height,
+                                 const AdaptiveSettings& settings)
     : ctx_(ctx), render_(render_buffers), settings_(settings), width_(width), height_(height),
       timer_(ctx) {
     if (settings.depth > gpu::ADAPTIVE_MAX_DEPTH)
@@ -85,8 +85,7 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
     bindings.resize(gpu::ADAPTIVE_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     // The lattice rays' other dimensions come from the random sampler (keyed per point), so
     // SAMPLER is RANDOM here whatever the Renderer's is.
-    std::vector<uint32_t> spec =
-        render_specialization(ctx, features, gpu::SAMPLER_RANDOM, light_samples);
+    spec[gpu::SPEC_SAMPLER] = gpu::SAMPLER_RANDOM;
     spec.resize(gpu::SPEC_ADAPTIVE_KERNEL + 1);
     for (uint32_t mode = 0; mode < pipelines_.size(); ++mode) {
         if (mode == gpu::ADAPTIVE_TRACE_LIST) continue; // the trace pipeline runs it

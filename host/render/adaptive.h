@@ -35,9 +35,10 @@ struct AdaptiveStats {
 
 class AdaptiveSampler {
   public:
-    // render_buffers: the Renderer's, by binding (the scene, accumulation and counters).
-    AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& render_buffers, uint32_t features,
-                    uint32_t light_samples, uint32_t width, uint32_t height,
+    // render_buffers: the Renderer's, by binding (the scene, accumulation and counters);
+    // render_spec: the render kernel's specialization constants (render_specialization).
+    AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& render_buffers,
+                    std::vector<uint32_t> render_spec, uint32_t width, uint32_t height,
                     const AdaptiveSettings& settings);
     ~AdaptiveSampler();
     AdaptiveSampler(const AdaptiveSampler&) = delete;

@@ -24,8 +24,10 @@ bool has_loop_limit(const vk::Context& ctx) {
 }
 
 std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
-                                            uint32_t sampler, uint32_t light_samples) {
+                                            uint32_t sampler, uint32_t light_samples,
+                                            size_t tracks) {
     std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
+    spec[gpu::SPEC_MOTION_POSES] = tracks <= gpu::MOTION_POSES_MAX ? uint32_t(tracks) : 0u;
     spec[gpu::SPEC_FEATURES] = features;
     spec[gpu::SPEC_SAMPLER] = sampler;
     spec[gpu::SPEC_LIGHT_SAMPLES] = light_samples;

@@ -18,9 +18,11 @@ std::vector<VkDescriptorType> render_bindings();
 // kernels must check it (shaders/bindings.glsl, "lavapipe's loop limit").
 bool has_loop_limit(const vk::Context& ctx);
 
-// The specialization constants of the render kernels, by layout.h's SPEC_* ids.
+// The specialization constants of the render kernels, by layout.h's SPEC_* ids, for a scene of
+// `tracks` motion tracks.
 std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
-                                            uint32_t sampler, uint32_t light_samples);
+                                            uint32_t sampler, uint32_t light_samples,
+                                            size_t tracks);
 
 // A flattened scene in buffers indexed by binding, with the accumulation sized for the image.
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,

@@ -55,15 +55,15 @@ Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlob
                    const RenderSettings& settings)
     : ctx_(ctx), globals_(globals), features_(scene_features(flat, globals)),
       sampler_(settings.sampler), buffers_(upload_scene(ctx, flat, globals)), timer_(ctx) {
+    std::vector<uint32_t> spec = render_specialization(ctx, features_, settings.sampler,
+                                                       settings.light_samples, flat.tracks.size());
     if (settings.sampler == gpu::SAMPLER_ADAPTIVE) {
-        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, features_,
-                                                      settings.light_samples, globals.width,
+        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, spec, globals.width,
                                                       globals.height, settings.adaptive);
     } else {
         pipeline_ = std::make_unique<vk::ComputePipeline>(
             ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
-            render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
-            render_specialization(ctx, features_, settings.sampler, settings.light_samples));
+            render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)), spec);
         for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
     }
     reset();

@@ -1,0 +1,5 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "camera.glsl"
+layout(local_size_x = 1) in;
+void main() {}
