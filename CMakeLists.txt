@@ -25,6 +25,9 @@ find_program(GLSLANG glslangValidator REQUIRED)
 # Vulkan create-infos are written {VK_STRUCTURE_TYPE_...}: the rest zero-initialised on purpose.
 set(DRT_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
 
+# DRT_SANITIZE (ASan + UBSan) and DRT_FUZZ (libFuzzer targets): build-asan/, build-fuzz/.
+include(cmake/sanitizers.cmake)
+
 # drt_compile_shader(<out-var> <file.comp>): SPIR-V as a C header (array <name>_spv), with the
 # #include dependencies tracked through glslang's depfile. glslang warnings fail the build too
 # (cmake/glslang_strict.sh).
@@ -66,12 +69,19 @@ add_library(drt_core STATIC
   host/stats.cpp
   host/cli.cpp
   host/viewer.cpp)
+if(DRT_TINYGLTF_FROM_HEADER)
+  target_sources(drt_core PRIVATE cmake/tinygltf_impl.cpp)
+  set_source_files_properties(cmake/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
+  set(DRT_TINYGLTF)
+else()
+  set(DRT_TINYGLTF TinyGLTF::TinyGLTF)
+endif()
 add_dependencies(drt_core drt_shaders)
 target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_BINARY_DIR}/spirv)
 target_compile_options(drt_core PRIVATE ${DRT_WARNINGS})
 target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
-target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm TinyGLTF::TinyGLTF
+target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm ${DRT_TINYGLTF}
                       nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw)
 
 add_executable(drt host/main.cpp)
@@ -80,3 +90,6 @@ target_link_libraries(drt PRIVATE drt_core)
 
 enable_testing()
 add_subdirectory(tests)
+if(DRT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -161,8 +161,11 @@ void validate_accessor(const Model& m, size_t i) {
     if (a.count == 0) fail(where + ": count must be at least 1");
     const uint64_t elem = element_size(a);
     if (a.bufferView < 0) {
-        if (a.count > kMaxUnbackedAccessorBytes / elem)
-            fail(where + ": count " + str(a.count) + " is too large for an accessor without data");
+        if (a.count > limits::kMaxUnbackedAccessorBytes / elem)
+            fail(where + ": count " + str(a.count) + " of " + str(elem) +
+                 "-byte elements is over drt's limit of " + str(limits::kMaxUnbackedAccessorBytes) +
+                 " bytes for an accessor without a " +
+                 "bufferView (all zeros, backed by no bytes in the file)");
     } else {
         check_in_view(m, a.bufferView, 0, 0, where);
         const auto& v = m.bufferViews[size_t(a.bufferView)];

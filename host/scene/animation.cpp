@@ -3,6 +3,7 @@
 // LINEAR on its keyframe values), composes local T * R * S and walks parents to world matrices.
 #include "scene/animation.h"
 
+#include "scene/limits.h"
 #include "scene/scene.h"
 
 #include <algorithm>
@@ -50,42 +51,47 @@ glm::vec4 sample_channel(const Channel& c, float t) {
     return glm::mix(c.values[k], c.values[k1], u);
 }
 
+namespace {
+
+// Channel c's value at time t, applied to the node's transform.
+void apply_channel(const Channel& c, float t, NodeRest& n) {
+    glm::vec4 v = sample_channel(c, t);
+    switch (c.path) {
+    case ChannelPath::Translation:
+        n.translation = glm::vec3(v);
+        break;
+    case ChannelPath::Scale:
+        n.scale = glm::vec3(v);
+        break;
+    case ChannelPath::Rotation: {
+        glm::quat q(v.w, v.x, v.y, v.z);
+        float len = glm::length(q);
+        // A zero keyframe quaternion has no rotation to offer; keep the rest rotation.
+        if (len > 0.0f && std::isfinite(len)) n.rotation = q / len;
+        break;
+    }
+    }
+}
+
+glm::mat4 local_matrix(const NodeRest& n) {
+    if (n.has_matrix) return n.matrix;
+    glm::mat4 m = glm::mat4_cast(n.rotation);
+    m[0] *= n.scale.x;
+    m[1] *= n.scale.y;
+    m[2] *= n.scale.z;
+    m[3] = glm::vec4(n.translation, 1.0f);
+    return m;
+}
+
+} // namespace
+
 std::vector<glm::mat4> pose_local(const Rig& rig, float t) {
     std::vector<NodeRest> posed = rig.rest;
-    for (const Channel& c : rig.channels) {
-        if (c.node >= posed.size()) continue;
-        glm::vec4 v = sample_channel(c, t);
-        NodeRest& n = posed[c.node];
-        switch (c.path) {
-        case ChannelPath::Translation:
-            n.translation = glm::vec3(v);
-            break;
-        case ChannelPath::Scale:
-            n.scale = glm::vec3(v);
-            break;
-        case ChannelPath::Rotation: {
-            glm::quat q(v.w, v.x, v.y, v.z);
-            float len = glm::length(q);
-            // A zero keyframe quaternion has no rotation to offer; keep the rest rotation.
-            if (len > 0.0f && std::isfinite(len)) n.rotation = q / len;
-            break;
-        }
-        }
-    }
+    for (const Channel& c : rig.channels)
+        if (c.node < posed.size()) apply_channel(c, t, posed[c.node]);
     std::vector<glm::mat4> local(posed.size());
-    for (size_t i = 0; i < posed.size(); ++i) {
-        const NodeRest& n = posed[i];
-        if (n.has_matrix) {
-            local[i] = n.matrix;
-            continue;
-        }
-        glm::mat4 m = glm::mat4_cast(n.rotation);
-        m[0] *= n.scale.x;
-        m[1] *= n.scale.y;
-        m[2] *= n.scale.z;
-        m[3] = glm::vec4(n.translation, 1.0f);
-        local[i] = m;
-    }
+    for (size_t i = 0; i < posed.size(); ++i)
+        local[i] = local_matrix(posed[i]);
     return local;
 }
 
@@ -130,8 +136,84 @@ glm::vec2 animation_time_range(const Rig& rig) {
 
 namespace drt {
 
+MovingSet moving_set(const Rig& rig, const std::vector<uint32_t>& targets) {
+    const size_t n = rig.rest.size();
+    auto parent_of = [&](size_t i) -> int32_t {
+        int32_t p = i < rig.parent.size() ? rig.parent[i] : -1;
+        return p >= 0 && size_t(p) < n ? p : -1;
+    };
+    // moves[i]: 1 when node i or an ancestor is animated, 0 when not, 2 not yet known. Each
+    // node is settled once, walking up to the first settled ancestor (the hierarchy is a forest,
+    // validate_nodes; a loop is refused as pose_nodes refuses it).
+    std::vector<uint8_t> moves(n, 2);
+    for (const Channel& c : rig.channels)
+        if (c.node < n) moves[c.node] = 1;
+    std::vector<size_t> chain;
+    for (size_t i = 0; i < n; ++i) {
+        chain.clear();
+        size_t j = i;
+        uint8_t known = 0;
+        while (moves[j] == 2) {
+            chain.push_back(j);
+            if (chain.size() > n) throw Error("node hierarchy has a loop");
+            const int32_t p = parent_of(j);
+            if (p < 0) break;
+            j = size_t(p);
+        }
+        if (moves[j] != 2) known = moves[j];
+        for (size_t c : chain)
+            moves[c] = known;
+    }
+    // Each moving target with the ancestors up to the last that moves, parents first.
+    MovingSet set;
+    std::vector<int32_t> slot(n, -1);
+    for (uint32_t target : targets) {
+        if (target >= n || moves[target] != 1) continue;
+        chain.clear();
+        for (int32_t j = int32_t(target); j >= 0 && moves[size_t(j)] == 1 && slot[size_t(j)] < 0;
+             j = parent_of(size_t(j)))
+            chain.push_back(size_t(j));
+        for (size_t k = chain.size(); k-- > 0;) {
+            const size_t node = chain[k];
+            const int32_t p = parent_of(node);
+            slot[node] = int32_t(set.nodes.size());
+            set.nodes.push_back(uint32_t(node));
+            set.parent.push_back(p >= 0 ? slot[size_t(p)] : -1);
+        }
+        set.targets.push_back(uint32_t(slot[target]));
+    }
+    set.channels.resize(set.nodes.size());
+    for (size_t c = 0; c < rig.channels.size(); ++c) {
+        const uint32_t node = rig.channels[c].node;
+        if (node < n && slot[node] >= 0) set.channels[size_t(slot[node])].push_back(uint32_t(c));
+    }
+    return set;
+}
+
+void pose_moving(const Rig& rig, const MovingSet& set, const std::vector<glm::mat4>& fixed, float t,
+                 std::vector<glm::mat4>& world) {
+    world.resize(set.nodes.size());
+    for (size_t k = 0; k < set.nodes.size(); ++k) {
+        const uint32_t node = set.nodes[k];
+        NodeRest posed = rig.rest[node];
+        for (uint32_t c : set.channels[k])
+            apply_channel(rig.channels[c], t, posed);
+        const glm::mat4 local = local_matrix(posed);
+        // As pose_nodes composes them: parent's world matrix times the local one, roots alone.
+        const int32_t p = node < rig.parent.size() ? rig.parent[node] : -1;
+        if (set.parent[k] >= 0)
+            world[k] = world[size_t(set.parent[k])] * local;
+        else if (p >= 0 && size_t(p) < fixed.size())
+            world[k] = fixed[size_t(p)] * local;
+        else
+            world[k] = local;
+    }
+}
+
+namespace {
+
 // Angle in degrees between the rotation parts of two affine matrices (scale removed).
-static float turn_degrees(const glm::mat4& a, const glm::mat4& b) {
+float turn_degrees(const glm::mat4& a, const glm::mat4& b) {
     glm::mat3 ra(a), rb(b);
     for (int c = 0; c < 3; ++c) {
         float la = glm::length(ra[c]), lb = glm::length(rb[c]);
@@ -144,24 +226,47 @@ static float turn_degrees(const glm::mat4& a, const glm::mat4& b) {
     return glm::degrees(std::acos(cos_angle));
 }
 
-std::vector<float> motion_sample_times(const Rig& rig, float open, float close,
+} // namespace
+
+std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
+                                       const std::vector<glm::mat4>& fixed, float open, float close,
                                        std::vector<std::vector<glm::mat4>>& poses) {
     std::vector<float> times = {open, close};
-    for (const Channel& c : rig.channels) {
-        for (float k : c.times) {
-            if (k > open && k < close) times.push_back(k);
-            if (c.interpolation == Interpolation::Step && k > open && k <= close)
-                times.push_back(std::nextafter(k, -INFINITY));
+    for (const std::vector<uint32_t>& channels : set.channels) {
+        for (uint32_t ci : channels) {
+            const Channel& c = rig.channels[ci];
+            for (float k : c.times) {
+                if (k > open && k < close) times.push_back(k);
+                if (c.interpolation == Interpolation::Step && k > open && k <= close)
+                    times.push_back(std::nextafter(k, -INFINITY));
+            }
         }
     }
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
+    const size_t targets = set.targets.size();
+    auto keys_fit = [&](size_t n) { return uint64_t(n) * targets <= limits::kMaxMotionKeys; };
+    if (!keys_fit(times.size()))
+        throw Error("motion blur needs " + std::to_string(uint64_t(times.size()) * targets) +
+                    " keys (" + std::to_string(targets) + " moving nodes x " +
+                    std::to_string(times.size()) + " sample times), over drt's limit of " +
+                    std::to_string(limits::kMaxMotionKeys) + " (" +
+                    std::to_string(limits::kMaxBufferBytes >> 20) + " MiB of keys)");
+    std::vector<glm::mat4> world;
+    auto pose = [&](float t) {
+        pose_moving(rig, set, fixed, t, world);
+        std::vector<glm::mat4> out(targets);
+        for (size_t k = 0; k < targets; ++k)
+            out[k] = world[set.targets[k]];
+        return out;
+    };
     poses.clear();
-    for (float t : times) poses.push_back(pose_nodes(rig, t));
+    for (float t : times)
+        poses.push_back(pose(t));
 
-    // Split intervals where any node turns too far, until none does or the budget is spent.
+    // Split intervals where a target turns too far, until none does or the budget is spent.
     bool split = true;
-    while (split && times.size() < MOTION_MAX_SAMPLES) {
+    while (split && times.size() < limits::kMaxMotionSamples) {
         split = false;
         std::vector<float> nt = {times[0]};
         std::vector<std::vector<glm::mat4>> np = {poses[0]};
@@ -169,12 +274,13 @@ std::vector<float> motion_sample_times(const Rig& rig, float open, float close,
             float mid = 0.5f * (times[i] + times[i + 1]);
             bool wide = mid > times[i] && mid < times[i + 1];
             float worst = 0.0f;
-            for (size_t n = 0; wide && n < poses[i].size(); ++n)
+            for (size_t n = 0; wide && n < targets; ++n)
                 worst = std::max(worst, turn_degrees(poses[i][n], poses[i + 1][n]));
-            if (wide && worst > MOTION_MAX_STEP_DEGREES &&
-                nt.size() + (times.size() - i) < MOTION_MAX_SAMPLES) {
+            const size_t total = nt.size() + (times.size() - i);
+            if (wide && worst > MOTION_MAX_STEP_DEGREES && total < limits::kMaxMotionSamples &&
+                keys_fit(total + 1)) {
                 nt.push_back(mid);
-                np.push_back(pose_nodes(rig, mid));
+                np.push_back(pose(mid));
                 split = true;
             }
             nt.push_back(times[i + 1]);

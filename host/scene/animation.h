@@ -62,15 +62,36 @@ namespace drt {
 
 // Motion blur samples a moving node's world matrix often enough that linear interpolation of
 // the matrices between samples stays within this rotation of the true path (a chord error of
-// at most 1 - cos(0.5 deg) = 4e-5 of the distance from the rotation's centre).
+// at most 1 - cos(0.5 deg) = 4e-5 of the distance from the rotation's centre). At most
+// limits::kMaxMotionSamples times are sampled.
 inline constexpr float MOTION_MAX_STEP_DEGREES = 1.0f;
-inline constexpr size_t MOTION_MAX_SAMPLES = 4096;
 
-// Sample times over [open, close] for motion blur: the ends, every key time inside, each
-// STEP key also just before it (so a jump is kept), and midpoints wherever some node turns by
-// more than MOTION_MAX_STEP_DEGREES between neighbours (at most MOTION_MAX_SAMPLES times).
-// `poses` receives pose_nodes(rig, t) for each time.
-std::vector<float> motion_sample_times(const Rig& rig, float open, float close,
+// The part of a Rig that motion blur poses, so that motion costs what moves: the `targets`
+// (the nodes that carry geometry, a light or the camera) that an animated node moves (itself
+// or an ancestor), and the nodes between them and their animated ancestors. A node outside the
+// set never moves, so its world matrix at the shutter's opening holds at every time.
+struct MovingSet {
+    std::vector<uint32_t> nodes; // rig node indices, each node after its parent
+    std::vector<int32_t> parent; // index into `nodes` of each node's parent; -1 outside the set
+    std::vector<std::vector<uint32_t>> channels; // per entry of `nodes`: its rig.channels
+    std::vector<uint32_t> targets; // indices into `nodes`, in the order the targets were given
+};
+
+// `targets` are rig node indices; those that nothing moves are left out.
+MovingSet moving_set(const Rig& rig, const std::vector<uint32_t>& targets);
+
+// World matrices of set.nodes at time t, in the set's order. `fixed` holds every node's world
+// matrix at one time (pose_nodes): those of the nodes outside the set hold at every time.
+void pose_moving(const Rig& rig, const MovingSet& set, const std::vector<glm::mat4>& fixed, float t,
+                 std::vector<glm::mat4>& world);
+
+// Sample times over [open, close] for motion blur: the ends, every key time inside of a channel
+// of the set, each STEP key also just before it (so a jump is kept), and midpoints wherever a
+// target turns by more than MOTION_MAX_STEP_DEGREES between neighbours. `poses[k]` receives the
+// targets' world matrices at times[k]. Throws drt::Error, before allocating them, when targets
+// x times would pass limits::kMaxMotionKeys.
+std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
+                                       const std::vector<glm::mat4>& fixed, float open, float close,
                                        std::vector<std::vector<glm::mat4>>& poses);
 
 } // namespace drt

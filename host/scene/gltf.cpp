@@ -5,25 +5,15 @@
 // README's "Scene conventions"; every ignored feature is listed once in Scene::warnings.
 #include "scene/gltf.h"
 
-#include "scene/gltf_internal.h"
-
-#include <nlohmann/json.hpp>
+#include "scene/gltf_schema.h"
 
 #include <algorithm>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
 
 namespace drt {
 namespace gltf {
 namespace {
-
-// The extensions drt implements; a file may require only these.
-const std::set<std::string> kImplementedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-    "KHR_materials_ior"};
 
 // tinygltf and nlohmann report several lines; the CLI prints one.
 std::string one_line(const std::string& s) {
@@ -41,22 +31,7 @@ std::string one_line(const std::string& s) {
     return out;
 }
 
-// ---- Reading the file -------------------------------------------------------------------------
-
-std::vector<unsigned char> read_bytes(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) fail("no such file");
-    if (std::filesystem::is_directory(path, ec)) fail("is a directory, not a glTF file");
-    std::ifstream f(path, std::ios::binary);
-    if (!f) fail("cannot open the file");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(f)),
-                                     std::istreambuf_iterator<char>());
-    if (f.bad()) fail("cannot read the file");
-    if (bytes.empty()) fail("empty file, not glTF");
-    // tinygltf takes the length as an unsigned int.
-    if (bytes.size() >= (1ull << 32)) fail("file larger than 4 GiB");
-    return bytes;
-}
+// ---- The GLB container ------------------------------------------------------------------------
 
 uint32_t le32(const unsigned char* p) {
     return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
@@ -119,67 +94,28 @@ std::vector<unsigned char> rebuild_glb(const std::vector<unsigned char>& bytes, 
     return out;
 }
 
-const std::set<std::string> kAccessorTypes = {"SCALAR", "VEC2", "VEC3", "VEC4",
-                                              "MAT2",   "MAT3", "MAT4"};
-
-// Checks tinygltf does not make (or makes with a misleading message) on the raw JSON, before
-// tinygltf sees it. An accessor of unknown type (a validator warning) would make tinygltf refuse
-// the whole file: it is rewritten to SCALAR, its index remembered, and any use of it is an Error.
-// Returns true when the JSON was changed.
-bool precheck_json(nlohmann::json& doc, std::set<int>& unknown_type_accessors) {
-    if (!doc.is_object()) fail("not glTF: the top level is not a JSON object");
-    auto asset = doc.find("asset");
-    if (asset == doc.end() || !asset->is_object()) fail("not glTF: no \"asset\" object");
-    auto version = asset->find("version");
-    if (version == asset->end() || !version->is_string()) fail("asset.version is missing");
-    const std::string v = version->get<std::string>();
-    size_t dot = v.find('.');
-    auto digits = [](const std::string& s) {
-        return !s.empty() &&
-               std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-    };
-    if (dot == std::string::npos || !digits(v.substr(0, dot)) || !digits(v.substr(dot + 1)))
-        fail("asset.version \"" + v + "\" is not MAJOR.MINOR");
-    if (v.substr(0, dot) != "2") fail("glTF version " + v + " is not supported (drt reads 2.x)");
-
-    auto required = doc.find("extensionsRequired");
-    if (required != doc.end() && required->is_array()) {
-        for (const auto& e : *required) {
-            if (e.is_string() && !kImplementedExtensions.count(e.get<std::string>()))
-                fail("the file requires extension " + e.get<std::string>() +
-                     ", which drt does not implement");
-        }
-    }
-
-    bool changed = false;
-    auto accessors = doc.find("accessors");
-    if (accessors != doc.end() && accessors->is_array()) {
-        for (size_t i = 0; i < accessors->size(); ++i) {
-            auto& a = (*accessors)[i];
-            if (!a.is_object()) continue;
-            if (a.contains("byteOffset") && !a.contains("bufferView"))
-                fail("accessors[" + str(i) + "]: byteOffset without bufferView");
-            auto type = a.find("type");
-            if (type != a.end() && type->is_string() &&
-                !kAccessorTypes.count(type->get<std::string>())) {
-                *type = "SCALAR";
-                unknown_type_accessors.insert(int(i));
-                changed = true;
-            }
-        }
-    }
-    return changed;
-}
-
 // Textures are ignored: decoding images would only cost time and risk.
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                 const unsigned char*, int, void*) {
     return true;
 }
 
-Model parse_model(const std::string& path, std::set<int>& unknown_type_accessors,
-                  Warnings& warnings) {
-    std::vector<unsigned char> bytes = read_bytes(path);
+json parse_json(const std::string& text) {
+    try {
+        return json::parse(text);
+    } catch (const json::exception& e) {
+        std::string what = e.what();
+        size_t bracket = what.find("] ");
+        if (bracket != std::string::npos) what = what.substr(bracket + 2);
+        fail("not glTF: malformed JSON (" + one_line(what) + ")");
+    }
+}
+
+// The file's bytes (a .gltf's JSON or a GLB) as a tinygltf Model, after the checks tinygltf
+// does not make: the JSON's depth and size on its raw text (json_scan.cpp), then its schema
+// (gltf_schema.cpp), which may rewrite it. External files are read as `access` allows.
+Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
+                  std::set<int>& unknown_type_accessors, Warnings& warnings) {
     const bool glb = is_glb(bytes);
     GlbJson chunk{0, bytes.size()};
     if (glb) chunk = glb_json_chunk(bytes);
@@ -188,25 +124,23 @@ Model parse_model(const std::string& path, std::set<int>& unknown_type_accessors
     // GLB writers pad the JSON chunk; some pad with NULs, which JSON does not allow.
     while (!text.empty() && (text.back() == '\0' || text.back() == ' '))
         text.pop_back();
-    nlohmann::json doc;
-    try {
-        doc = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        std::string what = e.what();
-        size_t bracket = what.find("] ");
-        if (bracket != std::string::npos) what = what.substr(bracket + 2);
-        fail("not glTF: malformed JSON (" + one_line(what) + ")");
-    }
-    if (precheck_json(doc, unknown_type_accessors)) {
-        text = doc.dump();
-        if (glb) bytes = rebuild_glb(bytes, chunk, text);
-    }
+    scan_json(text);
+    {
+        json doc = parse_json(text);
+        SchemaReport report = check_schema(doc);
+        unknown_type_accessors = std::move(report.unknown_type_accessors);
+        if (report.changed) {
+            text = doc.dump();
+            if (glb) bytes = rebuild_glb(bytes, chunk, text);
+        }
+    } // the document is freed before tinygltf parses its own
 
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
+    loader.SetFsCallbacks(file_callbacks(access));
     Model model;
     std::string err, warn;
-    const std::string base_dir = std::filesystem::path(path).parent_path().string();
+    const std::string base_dir = access.folder.string();
     bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                                 unsigned(bytes.size()), base_dir)
                   : loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
@@ -254,7 +188,11 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
     // The scene is posed at the opening of the shutter; nodes that move while it is open get
     // a MotionTrack that carries that pose through the shutter interval.
     const std::vector<glm::mat4> world = pose_nodes(rig, scene.camera.shutter_open);
-    const std::vector<uint32_t> track = motion_tracks(m, rig, world, order, scene);
+    std::vector<uint32_t> targets; // what motion can move: geometry, lights, the camera
+    for (size_t i : order)
+        if (m.nodes[i].mesh >= 0 || has_sphere(m, i) || node_light(m, i) >= 0 || int(i) == cam_node)
+            targets.push_back(uint32_t(i));
+    const std::vector<uint32_t> track = motion_tracks(m, rig, world, targets, scene);
 
     for (size_t i : order) {
         const tinygltf::Node& node = m.nodes[i];
@@ -270,8 +208,9 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
         }
     }
     if (cam_node >= 0) scene.camera.motion = track[size_t(cam_node)];
-    if (uint64_t(scene.spheres.size()) * kGpuSphereBytes > kMaxBufferBytes)
-        fail("scene too large: " + str(scene.spheres.size()) + " spheres");
+    if (scene.spheres.size() > limits::kMaxSceneSpheres)
+        fail("scene too large: " + str(scene.spheres.size()) + " spheres (drt's limit is " +
+             str(limits::kMaxSceneSpheres) + ")");
     if (cam_node >= 0)
         camera_frame(world[size_t(cam_node)], node_label(m, size_t(cam_node)), scene.camera);
     else
@@ -282,19 +221,45 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
 } // namespace
 } // namespace gltf
 
-Scene load_gltf(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene load(std::vector<unsigned char> bytes, gltf::FileAccess access, const LoadOptions& options) {
+    gltf::Warnings warnings;
+    std::set<int> unknown_type_accessors;
+    gltf::Model model =
+        gltf::parse_model(std::move(bytes), access, unknown_type_accessors, warnings);
+    Scene scene = gltf::build_scene(model, unknown_type_accessors, options, warnings);
+    scene.warnings = std::move(warnings.list);
+    return scene;
+}
+
+// Every failure as one drt::Error line that starts with the file's name.
+template <typename F> Scene one_error(const std::string& name, F&& f) {
     try {
-        gltf::Warnings warnings;
-        std::set<int> unknown_type_accessors;
-        gltf::Model model = gltf::parse_model(path, unknown_type_accessors, warnings);
-        Scene scene = gltf::build_scene(model, unknown_type_accessors, options, warnings);
-        scene.warnings = std::move(warnings.list);
-        return scene;
+        return f();
     } catch (const std::bad_alloc&) {
-        throw Error(path + ": out of memory");
+        throw Error(name + ": out of memory while loading it");
     } catch (const std::exception& e) {
-        throw Error(path + ": " + gltf::one_line(e.what()));
+        throw Error(name + ": " + gltf::one_line(e.what()));
     }
+}
+
+} // namespace
+
+Scene load_gltf(const std::string& path, const LoadOptions& options) {
+    return one_error(
+        path, [&] { return load(gltf::read_scene_file(path), gltf::file_access(path), options); });
+}
+
+Scene load_gltf_memory(std::span<const unsigned char> bytes, const std::string& name,
+                       const LoadOptions& options) {
+    return one_error(name, [&] {
+        if (bytes.empty()) gltf::fail("empty file, not glTF");
+        if (bytes.size() > limits::kMaxFileBytes)
+            gltf::fail("file larger than drt's limit of " + gltf::str(limits::kMaxFileBytes >> 20) +
+                       " MiB");
+        return load(std::vector<unsigned char>(bytes.begin(), bytes.end()), {}, options);
+    });
 }
 
 } // namespace drt

@@ -5,6 +5,7 @@
 
 #include "scene/scene.h"
 
+#include <span>
 #include <string>
 
 namespace drt {
@@ -18,5 +19,10 @@ struct LoadOptions {
 // Material index i of the file becomes Scene::materials[i + 1]; [0] is drt's default.
 // The scene is posed by its animations at the chosen camera's shutterOpen (0 by default).
 Scene load_gltf(const std::string& path, const LoadOptions& options = {});
+
+// The same from a file already in memory (fuzzing, tests): `name` stands for its path in
+// messages, and it reaches no other files (its buffers must be data URIs or a GLB chunk).
+Scene load_gltf_memory(std::span<const unsigned char> bytes, const std::string& name,
+                       const LoadOptions& options = {});
 
 } // namespace drt

@@ -1,17 +1,19 @@
-// gltf_internal.h — what the glTF loader's files (gltf.cpp, accessors.cpp, extras.cpp,
-// nodes.cpp, materials.cpp, meshes.cpp, spheres.cpp, cameras.cpp, lights.cpp) share: the
-// tinygltf names, one-line errors and warnings, labels that name a place in the file, finite
-// checks, the size limits, and each file's entry points, in the order build_scene calls them.
-// Not part of drt's interface: only host/scene includes it.
+// gltf_internal.h — what the glTF loader's files (gltf.cpp, files.cpp, json_scan.cpp,
+// gltf_schema*.cpp, accessors.cpp, extras.cpp, nodes.cpp, materials.cpp, meshes.cpp,
+// spheres.cpp, cameras.cpp, lights.cpp) share: the tinygltf names, one-line errors and warnings,
+// labels that name a place in the file, finite checks, and each file's entry points, in the
+// order they run. Not part of drt's interface: only host/scene includes it.
 #pragma once
 
 #include "scene/animation.h"
 #include "scene/gltf.h"
+#include "scene/limits.h"
 #include "scene/scene.h"
 
-#include "layout.h"
-
 #include <tiny_gltf.h>
+
+#include <filesystem>
+#include <string_view>
 
 #include <algorithm>
 #include <cmath>
@@ -24,20 +26,6 @@ namespace drt::gltf {
 
 using tinygltf::Model;
 using tinygltf::Value;
-
-// Size limits, checked before anything large is allocated. The renderer keeps every triangle's
-// vertices in a texel buffer of gpu::Triangle records (its shading normals in one of the same
-// size, shaders/layout.h), and 128 MiB is the smallest maxStorageBufferRange a device may
-// report, so a scene must fit that as well as 2^26 triangles. The device's own limits are
-// checked again when the buffers are made (vk/buffer.cpp).
-constexpr uint64_t kMaxTriangles = 1ull << 26;
-constexpr uint64_t kMaxBufferBytes = 128ull << 20;
-constexpr uint64_t kGpuTriangleBytes = sizeof(gpu::Triangle);
-constexpr uint64_t kGpuSphereBytes = sizeof(gpu::Sphere);
-constexpr uint64_t kMaxSceneTriangles =
-    std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
-// An accessor without a bufferView is all zeros, so its count is backed by no data at all.
-constexpr uint64_t kMaxUnbackedAccessorBytes = 1ull << 30;
 
 // Accessor component types (glTF 2.0 spec 3.6.2.2).
 constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125,
@@ -88,6 +76,26 @@ inline bool all_finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// ---- files.cpp: the scene file and the files it references ------------------------------------
+
+// Where tinygltf may read files: inside `folder` (absolute, lexically normal), and only when
+// `allowed` (a scene loaded from memory reaches no files).
+struct FileAccess {
+    std::filesystem::path folder;
+    bool allowed = false;
+};
+// The scene file's bytes, at most limits::kMaxFileBytes.
+std::vector<unsigned char> read_scene_file(const std::string& path);
+FileAccess file_access(const std::string& scene_path);
+// tinygltf's file callbacks, reading only what `access` allows (it must outlive the parse).
+tinygltf::FsCallbacks file_callbacks(FileAccess& access);
+// A buffer's or image's URI (not a data URI) must be a relative path inside the scene's folder.
+void check_uri(const std::string& uri, const std::string& place);
+
+// ---- json_scan.cpp: nesting depth and value count on the raw JSON -------------------------------
+
+void scan_json(std::string_view text);
+
 // ---- accessors.cpp: buffers, bufferViews, accessors -------------------------------------------
 
 size_t component_size(int type);
@@ -120,11 +128,13 @@ int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<
 std::vector<size_t> traverse(const Model& m, const std::vector<int>& roots);
 Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set<int>& unknown,
               Scene& scene, Warnings& warnings);
-// Motion tracks of the nodes (in `order`) whose world matrix changes while the shutter is open;
-// returns each node's track index or STATIC. Nothing moves when the shutter is closed.
+// Motion tracks of the `targets` (the nodes that carry geometry, a light or the camera, in
+// traversal order) whose world matrix changes while the shutter is open; returns each node's
+// track index or STATIC. Nothing moves when the shutter is closed. Costs what moves: the
+// targets that animated nodes move, times their sample times (animation.h, MovingSet).
 std::vector<uint32_t> motion_tracks(const Model& m, const Rig& rig,
                                     const std::vector<glm::mat4>& world_open,
-                                    const std::vector<size_t>& order, Scene& scene);
+                                    const std::vector<uint32_t>& targets, Scene& scene);
 
 // ---- materials.cpp ----------------------------------------------------------------------------
 
@@ -149,6 +159,7 @@ void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& worl
 // ---- spheres.cpp ------------------------------------------------------------------------------
 
 // Node extras {"drt": {"sphere": {"radius": r, "material": m}}}; radius defaults to 1.
+bool has_sphere(const Model& m, size_t i);
 void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motion, Scene& scene);
 
 // ---- cameras.cpp ------------------------------------------------------------------------------

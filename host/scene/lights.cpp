@@ -9,6 +9,7 @@ namespace drt::gltf {
 
 // A light index of node.extensions.KHR_lights_punctual, -1 when the node has none.
 int node_light(const Model& m, size_t i) {
+    if (m.nodes[i].extensions.empty()) return -1;
     const Value* e = extension(m.nodes[i].extensions, "KHR_lights_punctual", node_label(m, i));
     if (!e) return -1;
     const Value& l = e->Get("light");
@@ -49,13 +50,15 @@ PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
     glm::vec3 color =
         l.color.empty() ? glm::vec3(1.0f) : glm::vec3(l.color[0], l.color[1], l.color[2]);
     out.intensity = color * float(l.intensity);
+    if (!all_finite(out.intensity))
+        fail(label("KHR_lights_punctual light", l.name, li) +
+             ": color x intensity overflows a 32-bit float");
     out.inner_cone = float(l.spot.innerConeAngle);
     out.outer_cone = float(l.spot.outerConeAngle);
     out.position = glm::vec3(world[3]);
     glm::vec3 d = -glm::vec3(world[2]);
     float len = glm::length(d);
-    if (!(len > 0.0f) || !std::isfinite(len) || !all_finite(out.position) ||
-        !all_finite(out.intensity))
+    if (!(len > 0.0f) || !std::isfinite(len) || !all_finite(out.position))
         fail(where + ": light node has a degenerate transform");
     out.direction = d / len;
     return out;

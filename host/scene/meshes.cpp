@@ -126,8 +126,8 @@ void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan&
 
 std::string too_large(uint64_t triangles) {
     return "scene too large: " + str(triangles) + " triangles (drt's limit is " +
-           str(kMaxSceneTriangles) + ", " + str(kMaxBufferBytes >> 20) + " MiB of " +
-           str(kGpuTriangleBytes) + "-byte triangles)";
+           str(limits::kMaxSceneTriangles) + ", " + str(limits::kMaxBufferBytes >> 20) +
+           " MiB of " + str(limits::kGpuTriangleBytes) + "-byte triangles)";
 }
 
 // Unit normal of the triangle's counter-clockwise front; any unit vector when it has no area.
@@ -154,14 +154,14 @@ std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std:
             mesh_triangles[mi] += plans[mi].back().triangles;
         }
         all += mesh_triangles[mi];
-        if (all > kMaxSceneTriangles) fail(too_large(all));
+        if (all > limits::kMaxSceneTriangles) fail(too_large(all));
     }
     warnings.count("point and line primitives", skipped_lines, "skipped");
     warnings.count("primitives without POSITION", skipped_no_position, "skipped");
     uint64_t instanced = 0;
     for (size_t i : order) {
         if (m.nodes[i].mesh >= 0) instanced += mesh_triangles[size_t(m.nodes[i].mesh)];
-        if (instanced > kMaxSceneTriangles) fail(too_large(instanced));
+        if (instanced > limits::kMaxSceneTriangles) fail(too_large(instanced));
     }
     std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
     for (size_t mi = 0; mi < m.meshes.size(); ++mi) {

@@ -12,15 +12,15 @@ namespace {
 
 NodeRest node_rest(const Model& m, size_t i) {
     const tinygltf::Node& n = m.nodes[i];
-    const std::string where = node_label(m, i);
+    auto where = [&] { return node_label(m, i); }; // built only for a message
     if (!(n.matrix.empty() || n.matrix.size() == 16) ||
         !(n.translation.empty() || n.translation.size() == 3) ||
         !(n.rotation.empty() || n.rotation.size() == 4) ||
         !(n.scale.empty() || n.scale.size() == 3))
-        fail(where + ": matrix/translation/rotation/scale has the wrong number of values");
+        fail(where() + ": matrix/translation/rotation/scale has the wrong number of values");
     if (!all_finite(n.matrix) || !all_finite(n.translation) || !all_finite(n.rotation) ||
         !all_finite(n.scale))
-        fail(where + ": transform contains NaN or infinite values");
+        fail(where() + ": transform contains NaN or infinite values");
     NodeRest r;
     if (!n.matrix.empty()) {
         r.has_matrix = true;
@@ -36,7 +36,7 @@ NodeRest node_rest(const Model& m, size_t i) {
                     float(n.rotation[2]));
         float len = glm::length(q);
         if (!(len > 0.0f) || !std::isfinite(len))
-            fail(where + ": rotation is not a unit quaternion");
+            fail(where() + ": rotation is not a unit quaternion");
         r.rotation = q / len;
     }
     return r;
@@ -69,9 +69,17 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
     if (in.type != TINYGLTF_TYPE_SCALAR || in.componentType != kFloat)
         fail(where + ": sampler input must be SCALAR FLOAT");
     c.times = read_floats(m, size_t(s.input));
-    for (size_t k = 0; k < c.times.size(); ++k)
-        if (!std::isfinite(c.times[k]) || (k > 0 && c.times[k] < c.times[k - 1]))
-            fail(where + ": key times must be finite and increasing");
+    // glTF 2.0 spec, animation.sampler.input: "time[0] >= 0.0, and strictly increasing".
+    const std::string keys = where + " sampler " + str(size_t(ch.sampler)) + ": key time ";
+    for (size_t k = 0; k < c.times.size(); ++k) {
+        const float t = c.times[k];
+        if (!std::isfinite(t)) fail(keys + str(k) + " is not finite");
+        if (k == 0 && t < 0.0f) fail(keys + "0 is " + std::to_string(t) + ", below 0");
+        if (k > 0 && !(t > c.times[k - 1]))
+            fail(keys + str(k) + " (" + std::to_string(t) + " s) does not come after key " +
+                 str(k - 1) + " (" + std::to_string(c.times[k - 1]) +
+                 " s): times must increase strictly");
+    }
 
     const auto& out = accessor_ref(m, s.output, unknown, where + " sampler output");
     const bool rotation = c.path == ChannelPath::Rotation;
@@ -83,6 +91,9 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
         fail(where + ": " + ch.target_path + " output must be " +
              (rotation ? "VEC4 FLOAT or normalized integers" : "VEC3 FLOAT"));
     const size_t per_key = c.interpolation == Interpolation::CubicSpline ? 3 : 1;
+    if (per_key == 3 && in.count < 2)
+        fail(where + ": a CUBICSPLINE sampler needs at least two keys (it has " + str(in.count) +
+             ")");
     if (out.count != in.count * per_key)
         fail(where + ": sampler output has " + str(out.count) + " values for " + str(in.count) +
              " keys");
@@ -112,21 +123,21 @@ std::vector<int32_t> validate_nodes(const Model& m) {
     std::vector<int32_t> parent(n, -1);
     for (size_t i = 0; i < n; ++i) {
         const tinygltf::Node& node = m.nodes[i];
-        const std::string where = node_label(m, i);
+        auto where = [&] { return node_label(m, i); }; // built only for a message
         if (node.mesh >= int(m.meshes.size()) || node.mesh < -1)
-            fail(where + ": mesh " + std::to_string(node.mesh) + " does not exist");
+            fail(where() + ": mesh " + std::to_string(node.mesh) + " does not exist");
         if (node.camera >= int(m.cameras.size()) || node.camera < -1)
-            fail(where + ": camera " + std::to_string(node.camera) + " does not exist");
+            fail(where() + ": camera " + std::to_string(node.camera) + " does not exist");
         if (node.skin >= int(m.skins.size()) || node.skin < -1)
-            fail(where + ": skin " + std::to_string(node.skin) + " does not exist");
+            fail(where() + ": skin " + std::to_string(node.skin) + " does not exist");
         node_light(m, i);
         for (int c : node.children) {
             if (c < 0 || size_t(c) >= n)
-                fail(where + ": child node " + std::to_string(c) + " does not exist");
-            if (size_t(c) == i) fail(where + " is its own child (a loop in the node hierarchy)");
+                fail(where() + ": child node " + std::to_string(c) + " does not exist");
+            if (size_t(c) == i) fail(where() + " is its own child (a loop in the node hierarchy)");
             if (parent[size_t(c)] >= 0)
                 fail(node_label(m, size_t(c)) + " has two parents (" +
-                     node_label(m, size_t(parent[size_t(c)])) + " and " + where + ")");
+                     node_label(m, size_t(parent[size_t(c)])) + " and " + where() + ")");
             parent[size_t(c)] = int32_t(i);
         }
     }
@@ -152,16 +163,16 @@ std::vector<int32_t> validate_nodes(const Model& m) {
 int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<int>& roots) {
     if (m.defaultScene >= int(m.scenes.size()) || m.defaultScene < -1)
         fail("scene " + std::to_string(m.defaultScene) + " does not exist");
+    std::vector<uint8_t> seen(m.nodes.size());
     for (size_t s = 0; s < m.scenes.size(); ++s) {
-        std::set<int> seen;
+        std::fill(seen.begin(), seen.end(), 0);
         for (int r : m.scenes[s].nodes) {
-            const std::string where = "scenes[" + str(s) + "]";
+            auto where = [&] { return "scenes[" + str(s) + "]"; };
             if (r < 0 || size_t(r) >= m.nodes.size())
-                fail(where + ": node " + std::to_string(r) + " does not exist");
+                fail(where() + ": node " + std::to_string(r) + " does not exist");
             if (parent[size_t(r)] >= 0)
-                fail(where + " lists " + node_label(m, size_t(r)) + ", which is not a root node");
-            if (!seen.insert(r).second)
-                fail(where + " lists " + node_label(m, size_t(r)) + " twice");
+                fail(where() + " lists " + node_label(m, size_t(r)) + ", which is not a root node");
+            if (seen[size_t(r)]++) fail(where() + " lists " + node_label(m, size_t(r)) + " twice");
         }
     }
     if (m.scenes.empty()) {
@@ -193,6 +204,7 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
               Scene& scene, Warnings& warnings) {
     Rig rig;
     rig.parent = parent;
+    rig.rest.reserve(m.nodes.size());
     for (size_t i = 0; i < m.nodes.size(); ++i)
         rig.rest.push_back(node_rest(m, i));
     std::set<uint32_t> moved;
@@ -226,24 +238,29 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
 // returns each node's track index or STATIC. Nothing moves when the shutter is closed.
 std::vector<uint32_t> motion_tracks(const Model& m, const Rig& rig,
                                     const std::vector<glm::mat4>& world_open,
-                                    const std::vector<size_t>& order, Scene& scene) {
+                                    const std::vector<uint32_t>& targets, Scene& scene) {
     std::vector<uint32_t> track(rig.rest.size(), STATIC);
     const float open = scene.camera.shutter_open, close = scene.camera.shutter_close;
     if (!(close > open) || rig.channels.empty()) return track;
+    const MovingSet set = moving_set(rig, targets);
+    if (set.targets.empty()) return track;
     std::vector<std::vector<glm::mat4>> poses;
-    std::vector<float> times = motion_sample_times(rig, open, close, poses);
-    for (size_t i : order) {
+    std::vector<float> times = motion_sample_times(rig, set, world_open, open, close, poses);
+    for (size_t k = 0; k < set.targets.size(); ++k) {
+        const uint32_t i = set.nodes[set.targets[k]];
         const glm::mat4 inverse_open = glm::inverse(world_open[i]);
         MotionTrack t;
-        t.times = times;
         bool moves = false;
-        for (size_t k = 0; k < times.size(); ++k) {
-            if (!all_finite(poses[k][i]))
+        for (size_t j = 0; j < times.size(); ++j) {
+            if (!all_finite(poses[j][k]))
                 fail(node_label(m, i) + ": animated transform is not finite");
-            moves = moves || poses[k][i] != world_open[i];
-            t.relative.push_back(poses[k][i] * inverse_open);
+            moves = moves || poses[j][k] != world_open[i];
         }
         if (!moves) continue;
+        t.times = times;
+        t.relative.reserve(times.size());
+        for (size_t j = 0; j < times.size(); ++j)
+            t.relative.push_back(poses[j][k] * inverse_open);
         t.relative[0] = glm::mat4(1.0f); // exactly: the scene is posed at shutter_open
         track[i] = uint32_t(scene.motions.size());
         scene.motions.push_back(std::move(t));

@@ -7,10 +7,16 @@
 namespace drt::gltf {
 
 // Node extras {"drt": {"sphere": {"radius": r, "material": m}}}; radius defaults to 1.
+bool has_sphere(const Model& m, size_t i) {
+    if (!m.nodes[i].extras.IsObject()) return false;
+    const Value* drt = drt_object(m.nodes[i].extras, node_label(m, i));
+    return drt && drt->Has("sphere");
+}
+
 void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motion, Scene& scene) {
     const std::string where = node_label(m, i);
+    if (!has_sphere(m, i)) return;
     const Value* drt = drt_object(m.nodes[i].extras, where);
-    if (!drt || !drt->Has("sphere")) return;
     const Value& s = drt->Get("sphere");
     if (!s.IsObject()) fail(where + ": extras.drt.sphere must be an object");
     double radius = opt_number(&s, "radius", where + " sphere").value_or(1.0);

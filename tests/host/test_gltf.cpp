@@ -261,7 +261,7 @@ TEST(GltfInvalid, MessagesNameWhatIsWrong) {
                      "POSITION must be VEC3 FLOAT");
     EXPECT_ERROR_HAS("invalid/buffer_view_invalid_length.gltf", "bufferViews[0]");
     EXPECT_ERROR_HAS("invalid/asset_1_0_version.gltf", "1.0");
-    EXPECT_ERROR_HAS("invalid/buffer_zero_bytelength.gltf", "uri"); // tinygltf's two lines, joined
+    EXPECT_ERROR_HAS("invalid/buffer_zero_bytelength.gltf", "buffers[0].byteLength: 0");
 }
 
 TEST(GltfInvalid, WarnedFilesSayWhatWasSkipped) {

@@ -139,8 +139,10 @@ def spheres():
 
 
 def perspective(name, extras=None, aspect=1.5, yfov=0.8):
-    cam = {"type": "perspective", "name": name,
-           "perspective": {"yfov": yfov, "aspectRatio": aspect, "znear": 0.1}}
+    lens = {"yfov": yfov, "aspectRatio": aspect, "znear": 0.1}
+    if aspect is None:  # absent: the schema has no "unset" value (0 is invalid)
+        del lens["aspectRatio"]
+    cam = {"type": "perspective", "name": name, "perspective": lens}
     if extras is not None:
         cam["extras"] = extras
     return cam
@@ -156,7 +158,7 @@ def cameras():
         perspective("Beta", {"drt": {"apertureRadius": 0.1, "focusDistance": 4.0,
                                      "shutterOpen": 0.0, "shutterClose": 1.0}}),
         perspective("Gamma"),
-        perspective("Delta", {"other": 1}, aspect=0),
+        perspective("Delta", {"other": 1}, aspect=None),
         {"type": "orthographic", "name": "Ortho",
          "orthographic": {"xmag": 1, "ymag": 1, "znear": 0.1, "zfar": 10}}]
     alpha = b.node(name="Alpha", camera=0, translation=[1, 2, 3], rotation=[0, q, 0, q],

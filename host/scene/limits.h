@@ -1,0 +1,59 @@
+// limits.h — every resource limit of the glTF loader, with its reason, in one place. Each is
+// checked before the memory it bounds is allocated, and a file over a limit is refused with one
+// line naming the limit and the file's value (docs/reliability.md lists them). The device's own
+// limits are checked again when the GPU buffers are made (vk/buffer.cpp).
+#pragma once
+
+#include "layout.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+namespace drt::limits {
+
+// The scene file, and each file it references (buffers, images), is read whole into memory, and
+// tinygltf copies a GLB's binary chunk once more. The triangle limit below is reached by about
+// 300 MB of vertex data, so 1 GiB leaves room for the textures drt ignores.
+inline constexpr uint64_t kMaxFileBytes = 1ull << 30;
+
+// JSON nesting, checked on the raw bytes before any parser runs: tinygltf converts extras and
+// extension values recursively (one stack frame per level, and its Value destructor recurses
+// as deep), so a deep file would overflow the stack. glTF's own structure is at most 8 levels
+// deep; 64 leaves extras 56 levels of application data.
+inline constexpr size_t kMaxJsonDepth = 64;
+
+// JSON values (objects, arrays, keys and scalars), counted on the raw bytes before parsing:
+// nlohmann keeps each in a 16-byte node plus its container's share (an object entry costs
+// about 80 bytes), so 2^24 values bound the parsed document to about 1.3 GiB. A scene of
+// 250,000 nodes with a mesh and a translation each has about 2.5 million.
+inline constexpr uint64_t kMaxJsonValues = 1ull << 24;
+
+// tinygltf's model, estimated from the JSON before tinygltf builds it: each array element costs
+// the size of its tinygltf struct (a material is 2 KiB, a node 456 bytes, even when the JSON
+// says "{}") and each value inside extras or extensions a tinygltf::Value (152 bytes).
+inline constexpr uint64_t kMaxModelBytes = 2ull << 30;
+
+// The renderer keeps every triangle's vertices in a texel buffer of gpu::Triangle records (its
+// shading normals in one of the same size, shaders/layout.h), and 128 MiB is the smallest
+// maxStorageBufferRange a Vulkan device may report, so a scene must fit that as well as 2^26
+// triangles (the BVH's primitive references, shaders/layout.h).
+inline constexpr uint64_t kMaxTriangles = 1ull << 26;
+inline constexpr uint64_t kMaxBufferBytes = 128ull << 20;
+inline constexpr uint64_t kGpuTriangleBytes = sizeof(gpu::Triangle);
+inline constexpr uint64_t kGpuSphereBytes = sizeof(gpu::Sphere);
+inline constexpr uint64_t kMaxSceneTriangles =
+    std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
+inline constexpr uint64_t kMaxSceneSpheres = kMaxBufferBytes / kGpuSphereBytes;
+
+// An accessor without a bufferView is all zeros: its count is backed by no bytes in the file, so
+// it is bounded by what a scene could use, 3 vertices of 16 bytes (VEC4 FLOAT) per triangle.
+inline constexpr uint64_t kMaxUnbackedAccessorBytes = 3 * kMaxSceneTriangles * 16;
+
+// Motion blur: each moving node's track holds a key (a gpu::MotionKey) per sample time, all in
+// one texel buffer, so tracks x times must fit the same 128 MiB.
+inline constexpr uint64_t kMaxMotionKeys = kMaxBufferBytes / sizeof(gpu::MotionKey);
+// Sample times added where a node turns too far between keys (animation.h), per shutter.
+inline constexpr size_t kMaxMotionSamples = 4096;
+
+} // namespace drt::limits

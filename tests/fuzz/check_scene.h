@@ -1,0 +1,85 @@
+// check_scene.h — what every loaded scene must satisfy, checked by the fuzz targets after
+// load_gltf_memory and flatten succeed: a file the loader accepts must give a scene the
+// renderer can use (finite geometry, indices in range), never a half-valid one. A violation
+// aborts, which libFuzzer reports as a crash with the input that caused it.
+#pragma once
+
+#include "render.h"
+#include "scene/scene.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace drt::fuzz {
+
+[[noreturn]] inline void broken(const char* what) {
+    std::fprintf(stderr, "drt fuzz: invariant broken: %s\n", what);
+    std::abort();
+}
+
+inline bool finite3(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+inline void check_motion(const Scene& s, uint32_t motion) {
+    if (motion != STATIC && motion >= s.motions.size()) broken("motion index out of range");
+}
+
+inline void check_scene(const Scene& s) {
+    if (s.materials.empty()) broken("no default material");
+    for (const Triangle& t : s.triangles) {
+        for (int k = 0; k < 3; ++k)
+            if (!finite3(t.p[k]) || !finite3(t.n[k])) broken("triangle not finite");
+        if (t.material >= s.materials.size()) broken("triangle material out of range");
+        check_motion(s, t.motion);
+    }
+    for (const Sphere& sp : s.spheres) {
+        if (!finite3(sp.center) || !std::isfinite(sp.radius) || sp.radius < 0.0f)
+            broken("sphere not finite");
+        if (sp.material >= s.materials.size()) broken("sphere material out of range");
+        check_motion(s, sp.motion);
+    }
+    for (const Material& m : s.materials)
+        if (!finite3(m.base_color) || !finite3(m.emission) || !std::isfinite(m.ior))
+            broken("material not finite");
+    for (const PunctualLight& l : s.punctual_lights) {
+        if (!finite3(l.position) || !finite3(l.direction) || !finite3(l.intensity))
+            broken("light not finite");
+        check_motion(s, l.motion);
+    }
+    const Camera& c = s.camera;
+    if (!finite3(c.position) || !finite3(c.forward) || !finite3(c.up) || !finite3(c.right) ||
+        !std::isfinite(c.yfov) || !std::isfinite(c.aperture_radius) ||
+        !std::isfinite(c.focus_distance) || !std::isfinite(c.shutter_open) ||
+        !std::isfinite(c.shutter_close) || !(c.aspect >= 0.0f))
+        broken("camera not finite");
+    check_motion(s, c.motion);
+    for (const MotionTrack& m : s.motions) {
+        if (m.times.empty() || m.times.size() != m.relative.size()) broken("track sizes");
+        for (size_t k = 0; k < m.times.size(); ++k) {
+            if (!std::isfinite(m.times[k]) || (k > 0 && m.times[k] < m.times[k - 1]))
+                broken("track times");
+            for (int i = 0; i < 4; ++i)
+                for (int j = 0; j < 4; ++j)
+                    if (!std::isfinite(m.relative[k][i][j])) broken("track matrix not finite");
+        }
+    }
+}
+
+inline void check_flat(const Scene& s, const FlatScene& f) {
+    if (f.triangles.size() != s.triangles.size() || f.spheres.size() != s.spheres.size())
+        broken("flattened primitive counts");
+    if (f.prim_index.size() != s.triangles.size() + s.spheres.size()) broken("BVH primitives");
+    for (uint32_t p : f.prim_index)
+        if (p >= f.prim_index.size()) broken("BVH primitive index out of range");
+    if (f.nodes.empty()) broken("BVH without a root");
+}
+
+// A loader error must be one line (the CLI prints it as one).
+inline void check_error(const char* what) {
+    if (std::strchr(what, '\n') || std::strchr(what, '\r') || !*what) broken("error not one line");
+}
+
+} // namespace drt::fuzz

@@ -1,0 +1,29 @@
+// fuzz_gltf.cpp — libFuzzer target: any bytes as a .gltf or .glb file (the GLB magic decides),
+// through drt's whole loader (host/scene: the JSON scan, the schema checks, tinygltf, every
+// reader) to the flattened scene and its BVH (drt::flatten), everything before the Vulkan
+// device. Accepted scenes must pass check_scene.h; refusals must be one drt::Error line; any
+// other exception, crash or sanitizer report is a finding.
+#include "check_scene.h"
+#include "render.h"
+#include "scene/gltf.h"
+
+#include <cstdint>
+#include <span>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    drt::Scene scene;
+    try {
+        scene = drt::load_gltf_memory(std::span<const unsigned char>(data, size), "fuzz.gltf");
+    } catch (const drt::Error& e) {
+        drt::fuzz::check_error(e.what());
+        return 0;
+    }
+    drt::fuzz::check_scene(scene);
+    try {
+        drt::FlatScene flat = drt::flatten(scene);
+        drt::fuzz::check_flat(scene, flat);
+    } catch (const drt::Error& e) {
+        drt::fuzz::check_error(e.what());
+    }
+    return 0;
+}
