@@ -23,7 +23,24 @@ target_compile_definitions(drt_tests PRIVATE
   DRT_BINARY="$<TARGET_FILE:drt>")
 target_link_libraries(drt_tests PRIVATE drt_core GTest::gtest GTest::gtest_main)
 
-# Validation layers on in every test that touches Vulkan: a message fails the test.
+# Validation layers on in every test that touches Vulkan: a message fails the test. Labels
+# select parts of the suite (ctest -L): "host" needs no Vulkan device (the loader, the BVH;
+# tests/host), "cli" runs build/drt as a user does (tests/images/test_cli.cpp), "device" is the
+# rest (shader, image, stability, viewer tests). tools/test --sanitize runs host and cli.
+set(DRT_HOST_TESTS "Gltf*:Bvh*")
+set(DRT_CLI_TESTS "Cli.*:*ValidSample.*:*InvalidSample.*")
 gtest_discover_tests(drt_tests
-  PROPERTIES ENVIRONMENT "DRT_VALIDATION=1"
+  TEST_FILTER ${DRT_HOST_TESTS}
+  TEST_LIST drt_host_tests
+  PROPERTIES ENVIRONMENT "DRT_VALIDATION=1" LABELS host
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(drt_tests
+  TEST_FILTER ${DRT_CLI_TESTS}
+  TEST_LIST drt_cli_tests
+  PROPERTIES ENVIRONMENT "DRT_VALIDATION=1" LABELS cli
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(drt_tests
+  TEST_FILTER "*-${DRT_HOST_TESTS}:${DRT_CLI_TESTS}"
+  TEST_LIST drt_device_tests
+  PROPERTIES ENVIRONMENT "DRT_VALIDATION=1" LABELS device
   DISCOVERY_TIMEOUT 60)

@@ -1,7 +1,7 @@
 // cameras.cpp — glTF perspective cameras (spec 3.10) and drt's thin lens and shutter in their
-// extras (README "Camera"): which camera is used, its frame from the node's world matrix, and the
-// default camera that frames the scene's bounds when the file has none. Orthographic cameras
-// are skipped (warned).
+// extras (docs/conventions.md, "Camera"): which camera is used, its frame from the node's world
+// matrix, and the default camera that frames the scene's bounds when the file has none.
+// Orthographic cameras are skipped (warned).
 #include "scene/gltf_internal.h"
 
 #include <numbers>

@@ -1,6 +1,7 @@
 // extras.cpp — the JSON values drt reads from tinygltf::Value: a node's, camera's or scene's
-// extras.drt object (drt's own conventions, README "Scene conventions") and extension objects
-// (KHR_materials_*, KHR_lights_punctual). Each reader names the place when a value is wrong.
+// extras.drt object (drt's own conventions, docs/conventions.md, "Scene conventions") and extension
+// objects (KHR_materials_*, KHR_lights_punctual). Each reader names the place when a value is
+// wrong.
 #include "scene/gltf_internal.h"
 
 namespace drt::gltf {

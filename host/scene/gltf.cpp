@@ -1,8 +1,9 @@
-// gltf.cpp — the entry point load_gltf: reads the file, tells GLB from JSON by the magic and
-// unpacks the GLB container (glTF 2.0 spec 4.4), checks on the raw JSON what tinygltf does not,
-// parses with tinygltf, then build_scene puts the Scene together from the readers of the other
-// files here (accessors, nodes, materials, meshes, spheres, cameras, lights) following
-// README's "Scene conventions"; every ignored feature is listed once in Scene::warnings.
+// gltf.cpp — the entry points load_gltf and load_gltf_memory: reads the file (files.cpp), tells
+// GLB from JSON by the magic and unpacks the GLB container (glTF 2.0 spec, chapter 4), scans the
+// raw JSON (json_scan.cpp) and checks its schema (gltf_schema*.cpp), parses it with tinygltf,
+// then build_scene puts the Scene together from the readers of the other files here (accessors,
+// nodes, materials, meshes, spheres, cameras, lights) following docs/conventions.md's scene
+// conventions; every ignored feature is listed once in Scene::warnings.
 #include "scene/gltf.h"
 
 #include "scene/gltf_schema.h"

@@ -108,7 +108,8 @@ class Schema {
     void node_extras(json& node, const std::string& place);
     // extras.drt of an object: nullptr when absent, Error when not an object.
     json* drt_extras(json& o, const std::string& place);
-    // The lens and shutter of extras.drt, on a camera or on its node (README "Camera").
+    // The lens and shutter of extras.drt, on a camera or on its node (docs/conventions.md,
+    // "Camera").
     void lens(json& o, const std::string& place);
     void scenes_and_skins();
     void lights();

@@ -314,7 +314,8 @@ void Schema::nodes() {
     }
 }
 
-// extras.drt of a node: a sphere (README "Geometry"), the lens and shutter of its camera.
+// extras.drt of a node: a sphere (docs/conventions.md, "Geometry"), the lens and shutter of its
+// camera.
 void Schema::node_extras(json& node, const std::string& place) {
     json* d = drt_extras(node, place);
     if (!d) return;

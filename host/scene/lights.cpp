@@ -1,6 +1,6 @@
 // lights.cpp — KHR_lights_punctual lights (point, spot, directional; the extension's spec for
-// cones and units, taken radiometrically: README "Punctual lights") placed by their nodes, and
-// the background colour in the scene's extras.drt (README "Background").
+// cones and units, taken radiometrically: docs/conventions.md, "Punctual lights") placed by their
+// nodes, and the background colour in the scene's extras.drt (docs/conventions.md, "Background").
 #include "scene/gltf_internal.h"
 
 #include <numbers>

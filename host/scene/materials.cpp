@@ -1,7 +1,7 @@
-// materials.cpp — glTF materials as drt's Material (README "Materials"): pbrMetallicRoughness
-// factors, emission with KHR_materials_emissive_strength, KHR_materials_transmission and
-// KHR_materials_ior; the glTF schema's defaults for what a material leaves out. Textures and
-// alpha modes are ignored (warned).
+// materials.cpp — glTF materials as drt's Material (docs/conventions.md, "Materials"):
+// pbrMetallicRoughness factors, emission with KHR_materials_emissive_strength,
+// KHR_materials_transmission and KHR_materials_ior; the glTF schema's defaults for what a material
+// leaves out. Textures and alpha modes are ignored (warned).
 #include "scene/gltf_internal.h"
 
 namespace drt::gltf {

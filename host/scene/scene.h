@@ -23,8 +23,8 @@ inline constexpr uint32_t STATIC = 0xffffffffu;
 // MOTION_MAX_STEP_DEGREES of the true arc for rotations; STEP keys appear twice, just before
 // and at their time, so jumps stay jumps.
 struct MotionTrack {
-    std::vector<float> times;          // non-decreasing, first = shutter_open, last = close
-    std::vector<glm::mat4> relative;   // one per time
+    std::vector<float> times;        // non-decreasing, first = shutter_open, last = close
+    std::vector<glm::mat4> relative; // one per time
 };
 
 struct Material {
@@ -41,11 +41,11 @@ struct Material {
 };
 
 struct Triangle {
-    glm::vec3 p[3];         // world space
-    glm::vec3 n[3];         // world-space unit shading normals (the face normal when absent)
+    glm::vec3 p[3]; // world space
+    glm::vec3 n[3]; // world-space unit shading normals (the face normal when absent)
     bool has_normals = false;
-    uint32_t material = 0;  // index into Scene::materials
-    uint32_t node = 0;      // the glTF node that owns it
+    uint32_t material = 0;    // index into Scene::materials
+    uint32_t node = 0;        // the glTF node that owns it
     uint32_t motion = STATIC; // index into Scene::motions
 };
 
@@ -74,13 +74,13 @@ struct Camera {
     std::string node_name;
     std::string camera_name;
     glm::vec3 position{0.0f};
-    glm::vec3 right{1.0f, 0.0f, 0.0f};   // unit world axes of the camera node
+    glm::vec3 right{1.0f, 0.0f, 0.0f}; // unit world axes of the camera node
     glm::vec3 up{0.0f, 1.0f, 0.0f};
     glm::vec3 forward{0.0f, 0.0f, -1.0f}; // the view axis, node's -Z
-    float yfov = 0.785398163f;           // radians
-    float aspect = 0.0f;                 // 0 when the glTF gives none
-    float aperture_radius = 0.0f;        // 0: pinhole
-    float focus_distance = 1.0f;         // along the view axis
+    float yfov = 0.785398163f;            // radians
+    float aspect = 0.0f;                  // 0 when the glTF gives none
+    float aperture_radius = 0.0f;         // 0: pinhole
+    float focus_distance = 1.0f;          // along the view axis
     float shutter_open = 0.0f;
     float shutter_close = 0.0f;
     uint32_t motion = STATIC; // the camera's node may move too
@@ -91,12 +91,12 @@ struct Scene {
     std::vector<Sphere> spheres;
     std::vector<Material> materials; // materials[0] is always drt's default (diffuse grey 0.8)
     std::vector<PunctualLight> punctual_lights;
-    Camera camera;                   // the one chosen (LoadOptions::camera), or the default
-    bool default_camera = false;     // true: the file had no usable camera; `camera` frames bounds
+    Camera camera;               // the one chosen (LoadOptions::camera), or the default
+    bool default_camera = false; // true: the file had no usable camera; `camera` frames bounds
     std::vector<std::string> camera_names; // every perspective camera found, "node/camera"
-    uint32_t animation_count = 0;    // glTF animations that move nodes
-    uint32_t animated_nodes = 0;     // nodes moved by them
-    std::vector<MotionTrack> motions; // of the nodes that move while the shutter is open
+    uint32_t animation_count = 0;          // glTF animations that move nodes
+    uint32_t animated_nodes = 0;           // nodes moved by them
+    std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f};
     std::vector<std::string> warnings; // ignored features etc., shown as one line by the CLI
 

@@ -1,5 +1,6 @@
-// spheres.cpp — drt's analytic spheres: a node's extras.drt.sphere (README "Geometry"), centred at
-// the node's world origin, its radius scaled by the node's world scale, which must be uniform.
+// spheres.cpp — drt's analytic spheres: a node's extras.drt.sphere (docs/conventions.md,
+// "Geometry"), centred at the node's world origin, its radius scaled by the node's world scale,
+// which must be uniform.
 #include "scene/gltf_internal.h"
 
 #include <algorithm>

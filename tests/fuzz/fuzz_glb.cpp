@@ -72,17 +72,17 @@ json layout(size_t n, uint8_t a, uint8_t b) {
     const int index_size[] = {1, 2, 4};
     const int it = (a & 3) % 3;
     const int modes[] = {4, 5, 6, 4};
-    const bool rotation = a & 4, cubic = a & 8, step = a & 16, sparse = a & 32,
-               normals = a & 64, normalized_rotation = a & 128;
+    const bool rotation = a & 4, cubic = a & 8, step = a & 16, sparse = a & 32, normals = a & 64,
+               normalized_rotation = a & 128;
     const size_t value_size = rotation ? (normalized_rotation ? 8 : 16) : 12;
     const size_t per_key = cubic ? 3 : 1;
     const Parts r = parts(n, value_size * per_key);
     const size_t q = r.p, values_at = 2 * r.p + r.t;
     json doc = {{"asset", {{"version", "2.0"}}}, {"buffers", {{{"byteLength", n}}}}};
-    doc["bufferViews"] = {view(0, q), view(q, q), view(2 * q, r.t),
-                          view(values_at, n - values_at)};
+    doc["bufferViews"] = {view(0, q), view(q, q), view(2 * q, r.t), view(values_at, n - values_at)};
     json& acc = doc["accessors"];
-    acc.push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", q / 12}, {"type", "VEC3"}});
+    acc.push_back(
+        {{"bufferView", 0}, {"componentType", 5126}, {"count", q / 12}, {"type", "VEC3"}});
     acc.push_back({{"bufferView", 1},
                    {"componentType", index_type[it]},
                    {"count", q / size_t(index_size[it])},
@@ -105,10 +105,9 @@ json layout(size_t n, uint8_t a, uint8_t b) {
     if (sparse && q >= 12) {
         // Up to 8 positions replaced: indices from the index quarter, values from the last.
         const size_t count = 1 + b % 8;
-        acc[0]["sparse"] = {
-            {"count", count},
-            {"indices", {{"bufferView", 1}, {"componentType", index_type[it]}}},
-            {"values", {{"bufferView", 3}}}};
+        acc[0]["sparse"] = {{"count", count},
+                            {"indices", {{"bufferView", 1}, {"componentType", index_type[it]}}},
+                            {"values", {{"bufferView", 3}}}};
     }
     json prim = {{"attributes", {{"POSITION", 0}}}, {"mode", modes[(b >> 4) & 3]}};
     if (normals) prim["attributes"]["NORMAL"] = 0;
@@ -129,8 +128,8 @@ json layout(size_t n, uint8_t a, uint8_t b) {
             {{"samplers", {{{"input", 2}, {"output", 3}, {"interpolation", interpolation}}}},
              {"channels",
               {{{"sampler", 0},
-                {"target", {{"node", (b & 8) ? 2 : 0},
-                            {"path", rotation ? "rotation" : "translation"}}}}}}}};
+                {"target",
+                 {{"node", (b & 8) ? 2 : 0}, {"path", rotation ? "rotation" : "translation"}}}}}}}};
     }
     return doc;
 }

@@ -2,6 +2,7 @@
 // 0, an EXR of the right size); every invalid one, bad option and missing file is refused with
 // exit code != 0, exactly one line on stderr, and no EXR left under the requested name.
 #include "image_io.h"
+#include "temp_dir.h"
 
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,9 @@ struct CliRun {
     std::string err;
 };
 
+// Inside the process's temporary directory, removed when the tests end (tests/temp_dir.h).
 std::string scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("drt_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return (dir / name).string();
+    return temp_path("cli", name);
 }
 
 CliRun drt(const std::string& args) {

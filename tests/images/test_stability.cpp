@@ -6,6 +6,7 @@
 #include "images/helpers.h"
 #include "meshes.h"
 #include "scene/gltf.h"
+#include "temp_dir.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -525,10 +526,9 @@ TEST(Stability, LongJitteredAccumulationOfAConstantIsExact) {
 
 // ---- Determinism ----------------------------------------------------------------------------
 
+// Inside the process's temporary directory, removed when the tests end (tests/temp_dir.h).
 std::string scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("drt_stability_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return (dir / name).string();
+    return temp_path("stability", name);
 }
 
 int run_drt(const std::string& args) {

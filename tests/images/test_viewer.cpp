@@ -3,6 +3,7 @@
 // window, grabbed with xwd, matches too; xdotool input restarts and changes the image; resizing
 // keeps it running; without a display drt view refuses with one line.
 #include "image_io.h"
+#include "temp_dir.h"
 
 #include <algorithm>
 #include <chrono>
@@ -41,10 +42,9 @@ constexpr auto STEP_TIMEOUT = std::chrono::seconds(60);
 const std::string scene = std::string(DRT_SCENES) + "/default.gltf";
 const std::string view_args = " --width 96 --height 72 --spp 8 --seed 3 --validate";
 
+// Inside the process's temporary directory, removed when the tests end (tests/temp_dir.h).
 std::string scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("drt_viewer_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return (dir / name).string();
+    return temp_path("viewer", name);
 }
 
 std::string slurp(const std::string& path) {
