@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 namespace drt::gltf {
 
@@ -68,7 +69,14 @@ std::string expand_path(const std::string& path, void*) {
 
 bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                void* user) {
-    std::optional<fs::path> p = inside(*static_cast<const FileAccess*>(user), path);
+    const FileAccess& access = *static_cast<const FileAccess*>(user);
+    std::optional<fs::path> p = inside(access, path);
+    if (p && access.images.count(p->string())) {
+        // drt ignores textures (gltf.cpp's image loader skips them): an image file is not read
+        // (nor opened: it may be anything), however many images name it.
+        out->assign(1, 0);
+        return true;
+    }
     uint64_t size = 0;
     std::string why = p ? refuse(*p, size) : "outside the scene's folder";
     if (why.empty()) {
@@ -90,7 +98,7 @@ bool write_file(std::string* err, const std::string&, const std::vector<unsigned
 
 } // namespace
 
-void check_uri(const std::string& uri, const std::string& place) {
+std::string check_uri(const std::string& uri, const std::string& place) {
     const std::string quoted = "\"" + (uri.size() > 80 ? uri.substr(0, 77) + "..." : uri) + "\"";
     const std::string policy = " (a scene may reach only files inside its own folder)";
     // A scheme ends the first segment with ':' (RFC 3986, 3.1): file:, http:, C: ...
@@ -127,6 +135,7 @@ void check_uri(const std::string& uri, const std::string& place) {
         }
         start = end + 1;
     }
+    return path;
 }
 
 std::vector<unsigned char> read_scene_file(const std::string& path) {
@@ -154,6 +163,18 @@ std::vector<unsigned char> read_scene_file(const std::string& path) {
     if (f.bad()) fail("cannot read the file");
     if (bytes.empty()) fail("empty file, not glTF");
     return bytes;
+}
+
+void skip_images(FileAccess& access, const std::vector<std::string>& images,
+                 const std::vector<std::string>& buffers) {
+    auto absolute = [&](const std::string& rel) {
+        return (access.folder / rel).lexically_normal();
+    };
+    std::set<std::string> read;
+    for (const std::string& b : buffers)
+        read.insert(absolute(b).string());
+    for (const std::string& i : images)
+        if (!read.count(absolute(i).string())) access.images.insert(absolute(i).string());
 }
 
 FileAccess file_access(const std::string& scene_path) {

@@ -130,6 +130,7 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
         json doc = parse_json(text);
         SchemaReport report = check_schema(doc);
         unknown_type_accessors = std::move(report.unknown_type_accessors);
+        skip_images(access, report.image_files, report.buffer_files);
         if (report.changed) {
             text = doc.dump();
             if (glb) bytes = rebuild_glb(bytes, chunk, text);

@@ -83,14 +83,19 @@ inline bool all_finite(const glm::vec3& v) {
 struct FileAccess {
     std::filesystem::path folder;
     bool allowed = false;
+    std::set<std::string> images; // absolute paths of image files, which are not read
 };
 // The scene file's bytes, at most limits::kMaxFileBytes.
 std::vector<unsigned char> read_scene_file(const std::string& path);
 FileAccess file_access(const std::string& scene_path);
 // tinygltf's file callbacks, reading only what `access` allows (it must outlive the parse).
 tinygltf::FsCallbacks file_callbacks(FileAccess& access);
-// A buffer's or image's URI (not a data URI) must be a relative path inside the scene's folder.
-void check_uri(const std::string& uri, const std::string& place);
+// A buffer's or image's URI (not a data URI) must be a relative path inside the scene's folder;
+// returns it percent-decoded (as tinygltf decodes it).
+std::string check_uri(const std::string& uri, const std::string& place);
+// Marks the files that only images name (relative paths, decoded) as not to be read.
+void skip_images(FileAccess& access, const std::vector<std::string>& images,
+                 const std::vector<std::string>& buffers);
 
 // ---- json_scan.cpp: nesting depth and value count on the raw JSON -------------------------------
 

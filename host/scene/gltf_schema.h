@@ -29,6 +29,8 @@ struct SchemaReport {
     // Accessors whose type no glTF version defines (a validator warning): rewritten as SCALAR
     // for tinygltf, remembered, and any use of one is an Error.
     std::set<int> unknown_type_accessors;
+    // The relative paths (percent-decoded) that buffers and images name.
+    std::vector<std::string> buffer_files, image_files;
 };
 
 // Checks the document and rewrites what must be rewritten for tinygltf (see SchemaReport).
@@ -91,7 +93,8 @@ class Schema {
     // name (for children of the root) and extensions, whose values must be objects.
     void common(json& o, const std::string& place, bool named = true);
     void texture_info(json& o, const char* key, const std::string& place);
-    void uri(json& o, const std::string& place);
+    // Checks o's "uri" (files.cpp) and records the file it names, if it is not a data URI.
+    void uri(json& o, const std::string& place, std::vector<std::string>& files);
 
     // gltf_schema.cpp
     void asset();

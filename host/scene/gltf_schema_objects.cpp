@@ -42,9 +42,9 @@ size_t size_of_member(const json& o, const char* key) {
 
 } // namespace
 
-void Schema::uri(json& o, const std::string& place) {
+void Schema::uri(json& o, const std::string& place, std::vector<std::string>& files) {
     const std::string u = o["uri"].get<std::string>();
-    if (u.rfind("data:", 0) != 0) check_uri(u, at(place, "uri"));
+    if (u.rfind("data:", 0) != 0) files.push_back(check_uri(u, at(place, "uri")));
 }
 
 void Schema::texture_info(json& o, const char* key, const std::string& place) {
@@ -57,10 +57,14 @@ void Schema::texture_info(json& o, const char* key, const std::string& place) {
 }
 
 void Schema::buffers() {
+    uint64_t total = 0;
     for (auto& [b, p] : objects(doc_, "buffers", "", false)) {
         common(*b, p);
-        integer(*b, "byteLength", p, true, 1, INT64_MAX);
-        if (string(*b, "uri", p, false)) uri(*b, p);
+        total += uint64_t(*integer(*b, "byteLength", p, true, 1, INT64_MAX));
+        if (total > limits::kMaxBuffersBytes)
+            fail(p + ": the buffers up to here hold " + str(total) + " bytes, over drt's limit " +
+                 "of " + str(limits::kMaxBuffersBytes >> 20) + " MiB for all buffers together");
+        if (string(*b, "uri", p, false)) uri(*b, p, report_.buffer_files);
     }
 }
 
@@ -75,6 +79,16 @@ void Schema::buffer_views() {
         if (stride && *stride % 4 != 0)
             fail(at(p, "byteStride") + ": " + std::to_string(*stride) + " is not a multiple of 4");
         integer(*v, "target", p, false, INT32_MIN, INT32_MAX);
+        // Inside its buffer (whose data tinygltf makes exactly byteLength long): tinygltf itself
+        // takes image data from a view without this check.
+        const size_t b = size_t(integer_of((*v)["buffer"]));
+        const json& buffer = doc_["buffers"][b];
+        const uint64_t size = unsigned_member(buffer, "byteLength");
+        const uint64_t offset = unsigned_member(*v, "byteOffset"),
+                       length = unsigned_member(*v, "byteLength");
+        if (offset > size || length > size - offset)
+            fail(p + ": bytes " + str(offset) + " + " + str(length) + " run past the end of " +
+                 "buffers[" + str(b) + "] (" + str(size) + " bytes)");
     }
 }
 
@@ -203,7 +217,7 @@ void Schema::cameras() {
 void Schema::images_samplers_textures() {
     for (auto& [im, p] : objects(doc_, "images", "", false)) {
         common(*im, p);
-        if (string(*im, "uri", p, false)) uri(*im, p);
+        if (string(*im, "uri", p, false)) uri(*im, p, report_.image_files);
         string(*im, "mimeType", p, false);
         index(*im, "bufferView", p, "bufferViews", count("bufferViews"), false);
     }

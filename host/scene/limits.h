@@ -17,6 +17,11 @@ namespace drt::limits {
 // 300 MB of vertex data, so 1 GiB leaves room for the textures drt ignores.
 inline constexpr uint64_t kMaxFileBytes = 1ull << 30;
 
+// tinygltf keeps every buffer in memory, each as large as its byteLength (checked against its
+// data), and buffers may name the same file again: their byteLengths together are bounded as
+// one file is.
+inline constexpr uint64_t kMaxBuffersBytes = kMaxFileBytes;
+
 // JSON nesting, checked on the raw bytes before any parser runs: tinygltf converts extras and
 // extension values recursively (one stack frame per level, and its Value destructor recurses
 // as deep), so a deep file would overflow the stack. glTF's own structure is at most 8 levels
@@ -49,6 +54,14 @@ inline constexpr uint64_t kMaxSceneSpheres = kMaxBufferBytes / kGpuSphereBytes;
 // An accessor without a bufferView is all zeros: its count is backed by no bytes in the file, so
 // it is bounded by what a scene could use, 3 vertices of 16 bytes (VEC4 FLOAT) per triangle.
 inline constexpr uint64_t kMaxUnbackedAccessorBytes = 3 * kMaxSceneTriangles * 16;
+
+// Accessor data the meshes use, decoded to floats (or 32-bit indices) once per accessor however
+// many primitives share it: 1 GiB holds 2^26 vertices with positions and normals.
+inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
+
+// Animation keys, counted over the channels: each channel keeps its own decoded times and values
+// (20 bytes a key), and channels may share one accessor, so the file's bytes do not bound them.
+inline constexpr uint64_t kMaxAnimationKeys = 1ull << 22;
 
 // Motion blur: each moving node's track holds a key (a gpu::MotionKey) per sample time, all in
 // one texel buffer, so tracks x times must fit the same 128 MiB.

@@ -5,6 +5,7 @@
 #include "scene/gltf_internal.h"
 
 #include <algorithm>
+#include <map>
 
 namespace drt::gltf {
 
@@ -88,24 +89,66 @@ uint32_t corner(int mode, uint64_t t, int k) {
     return uint32_t(t + uint64_t(k));
 }
 
+// The accessors the meshes read, each decoded and checked once however many primitives share
+// it (a file may give a thousand primitives one large vertex accessor), against
+// limits::kMaxDecodedBytes.
+class Decoded {
+  public:
+    explicit Decoded(const Model& m) : m_(m) {}
+
+    // A VEC3 FLOAT accessor (POSITION, NORMAL), all finite; the first primitive to use it names
+    // the error.
+    const std::vector<float>& floats(int i, const std::string& where, const char* what) {
+        auto it = floats_.find(i);
+        if (it != floats_.end()) return it->second;
+        spend(m_.accessors[size_t(i)].count * 12);
+        std::vector<float> v = read_floats(m_, size_t(i));
+        if (!std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }))
+            fail(where + ": " + what + " contains NaN or infinite values");
+        return floats_.emplace(i, std::move(v)).first->second;
+    }
+
+    // An index accessor and the largest index in it.
+    const std::vector<uint32_t>& uints(int i, uint32_t& largest) {
+        auto it = uints_.find(i);
+        if (it == uints_.end()) {
+            spend(m_.accessors[size_t(i)].count * 4);
+            std::vector<uint32_t> v = read_uints(m_, size_t(i));
+            const uint32_t top = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
+            it = uints_.emplace(i, std::make_pair(std::move(v), top)).first;
+        }
+        largest = it->second.second;
+        return it->second.first;
+    }
+
+  private:
+    void spend(uint64_t bytes) {
+        bytes_ += bytes;
+        if (bytes_ > limits::kMaxDecodedBytes)
+            fail("the meshes' accessors decode to " + str(bytes_) + " bytes, over drt's limit " +
+                 "of " + str(limits::kMaxDecodedBytes >> 20) + " MiB");
+    }
+    const Model& m_;
+    std::map<int, std::vector<float>> floats_;
+    std::map<int, std::pair<std::vector<uint32_t>, uint32_t>> uints_;
+    uint64_t bytes_ = 0;
+};
+
 void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan& plan,
-                      std::vector<LocalTriangle>& out) {
+                      Decoded& decoded, std::vector<LocalTriangle>& out) {
     if (plan.triangles == 0) return;
     const std::string where = mesh_label(m, mi, pi);
-    std::vector<float> pos = read_floats(m, size_t(plan.position));
-    if (!std::all_of(pos.begin(), pos.end(), [](float v) { return std::isfinite(v); }))
-        fail(where + ": POSITION contains NaN or infinite values");
-    std::vector<float> nor;
-    if (plan.normal >= 0) {
-        nor = read_floats(m, size_t(plan.normal));
-        if (!std::all_of(nor.begin(), nor.end(), [](float v) { return std::isfinite(v); }))
-            fail(where + ": NORMAL contains NaN or infinite values");
-    }
+    const std::vector<float>& pos = decoded.floats(plan.position, where, "POSITION");
+    static const std::vector<float> none;
+    const std::vector<float>& nor =
+        plan.normal >= 0 ? decoded.floats(plan.normal, where, "NORMAL") : none;
     const size_t vertices = pos.size() / 3;
-    std::vector<uint32_t> idx;
-    if (plan.indices >= 0) {
-        idx = read_uints(m, size_t(plan.indices));
-        for (uint32_t v : idx)
+    static const std::vector<uint32_t> no_indices;
+    uint32_t largest = 0;
+    const std::vector<uint32_t>& idx =
+        plan.indices >= 0 ? decoded.uints(plan.indices, largest) : no_indices;
+    if (!idx.empty() && largest >= vertices) {
+        for (uint32_t v : idx) // the first one out of range, for the message
             if (v >= vertices)
                 fail(where + ": index " + str(v) + " is out of range (" + str(vertices) +
                      " vertices)");
@@ -164,10 +207,11 @@ std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std:
         if (instanced > limits::kMaxSceneTriangles) fail(too_large(instanced));
     }
     std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
+    Decoded decoded(m);
     for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
         meshes[mi].reserve(size_t(mesh_triangles[mi]));
         for (size_t pi = 0; pi < plans[mi].size(); ++pi)
-            decode_primitive(m, mi, pi, plans[mi][pi], meshes[mi]);
+            decode_primitive(m, mi, pi, plans[mi][pi], decoded, meshes[mi]);
     }
     return meshes;
 }

@@ -43,7 +43,8 @@ NodeRest node_rest(const Model& m, size_t i) {
 }
 
 Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel& ch,
-                     const std::set<int>& unknown, const std::vector<NodeRest>& rest) {
+                     const std::set<int>& unknown, const std::vector<NodeRest>& rest,
+                     uint64_t& keys_so_far) {
     const tinygltf::Animation& anim = m.animations[ai];
     const std::string where = label("animation", anim.name, ai);
     if (ch.sampler < 0 || size_t(ch.sampler) >= anim.samplers.size())
@@ -68,6 +69,11 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
     const auto& in = accessor_ref(m, s.input, unknown, where + " sampler input");
     if (in.type != TINYGLTF_TYPE_SCALAR || in.componentType != kFloat)
         fail(where + ": sampler input must be SCALAR FLOAT");
+    keys_so_far += in.count;
+    if (keys_so_far > limits::kMaxAnimationKeys)
+        fail(where + ": the channels up to here have " + str(keys_so_far) +
+             " keys in all, over drt's " + "limit of " + str(limits::kMaxAnimationKeys) +
+             " (channels that share an accessor " + "count it again)");
     c.times = read_floats(m, size_t(s.input));
     // glTF 2.0 spec, animation.sampler.input: "time[0] >= 0.0, and strictly increasing".
     const std::string keys = where + " sampler " + str(size_t(ch.sampler)) + ": key time ";
@@ -163,9 +169,10 @@ std::vector<int32_t> validate_nodes(const Model& m) {
 int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<int>& roots) {
     if (m.defaultScene >= int(m.scenes.size()) || m.defaultScene < -1)
         fail("scene " + std::to_string(m.defaultScene) + " does not exist");
+    // Duplicates by a mark per node, cleared after each scene by its own list: the cost is the
+    // scenes' lists, not scenes x nodes.
     std::vector<uint8_t> seen(m.nodes.size());
     for (size_t s = 0; s < m.scenes.size(); ++s) {
-        std::fill(seen.begin(), seen.end(), 0);
         for (int r : m.scenes[s].nodes) {
             auto where = [&] { return "scenes[" + str(s) + "]"; };
             if (r < 0 || size_t(r) >= m.nodes.size())
@@ -174,6 +181,8 @@ int scene_roots(const Model& m, const std::vector<int32_t>& parent, std::vector<
                 fail(where() + " lists " + node_label(m, size_t(r)) + ", which is not a root node");
             if (seen[size_t(r)]++) fail(where() + " lists " + node_label(m, size_t(r)) + " twice");
         }
+        for (int r : m.scenes[s].nodes)
+            seen[size_t(r)] = 0;
     }
     if (m.scenes.empty()) {
         for (size_t i = 0; i < m.nodes.size(); ++i)
@@ -208,6 +217,7 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
     for (size_t i = 0; i < m.nodes.size(); ++i)
         rig.rest.push_back(node_rest(m, i));
     std::set<uint32_t> moved;
+    uint64_t keys = 0;
     for (size_t ai = 0; ai < m.animations.size(); ++ai) {
         bool moves = false;
         for (const auto& ch : m.animations[ai].channels) {
@@ -222,7 +232,7 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
                 ch.target_path != "scale")
                 fail(label("animation", m.animations[ai].name, ai) + ": unknown target path \"" +
                      ch.target_path + "\"");
-            rig.channels.push_back(read_channel(m, ai, ch, unknown, rig.rest));
+            rig.channels.push_back(read_channel(m, ai, ch, unknown, rig.rest, keys));
             if (rig.channels.back().interpolation == Interpolation::CubicSpline)
                 warnings.add("CUBICSPLINE animation approximated as LINEAR");
             moved.insert(rig.channels.back().node);

@@ -865,6 +865,104 @@ TEST(GltfMotion, MotionKeysBeyondTheGpuBufferAreRefusedBeforeAllocation) {
                                "times), over drt's limit of 2097152");
 }
 
+// ---- Work sized by what is used ----------------------------------------------------------------
+
+TEST(GltfWork, PrimitivesSharingOneLargeAccessorDecodeItOnce) {
+    // 2000 one-triangle primitives indexing one POSITION accessor of a million vertices (all
+    // zeros, no bufferView): read once, 12 MB, not 2000 times (24 GB of reads before).
+    Bytes b;
+    const std::vector<uint16_t> idx = {0, 1, 2, 0};
+    b.add(idx);
+    json doc;
+    doc["asset"] = {{"version", "2.0"}};
+    doc["buffers"] = {b.buffer()};
+    doc["bufferViews"] = b.views;
+    doc["accessors"] = {
+        {{"componentType", 5126}, {"count", 1000000}, {"type", "VEC3"}},
+        {{"bufferView", 0}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}};
+    json prims = json::array();
+    for (int i = 0; i < 2000; ++i)
+        prims.push_back({{"attributes", {{"POSITION", 0}}}, {"indices", 1}});
+    doc["meshes"] = {{{"primitives", prims}}};
+    doc["nodes"] = {{{"mesh", 0}}};
+    const double t0 = cpu_seconds();
+    const Scene s = load_doc(doc);
+    const double seconds = cpu_seconds() - t0;
+    EXPECT_EQ(s.triangles.size(), 2000u);
+    EXPECT_LT(seconds, 1.0 * kSlowdown);
+}
+
+TEST(GltfWork, ChannelsSharingAnAccessorCountEachTimeTheyUseIt) {
+    // 500 channels of one 10,000-key sampler: 5 million keys, each channel keeping its own copy,
+    // over kMaxAnimationKeys (2^22).
+    Bytes b;
+    std::vector<float> times, values;
+    for (int k = 0; k < 10000; ++k) {
+        times.push_back(float(k));
+        values.insert(values.end(), {float(k), 0, 0});
+    }
+    b.add(times);
+    b.add(values);
+    json doc;
+    doc["asset"] = {{"version", "2.0"}};
+    doc["buffers"] = {b.buffer()};
+    doc["bufferViews"] = b.views;
+    doc["accessors"] = {
+        {{"bufferView", 0}, {"componentType", 5126}, {"count", 10000}, {"type", "SCALAR"}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", 10000}, {"type", "VEC3"}}};
+    json nodes = json::array(), channels = json::array();
+    for (int i = 0; i < 500; ++i) {
+        nodes.push_back(json::object());
+        channels.push_back({{"sampler", 0}, {"target", {{"node", i}, {"path", "translation"}}}});
+    }
+    doc["nodes"] = nodes;
+    doc["animations"] = {{{"samplers", {{{"input", 0}, {"output", 1}}}}, {"channels", channels}}};
+    EXPECT_REFUSED(doc.dump(), "keys in all, over drt's limit of 4194304 (channels that share an "
+                               "accessor count it again)");
+}
+
+TEST(GltfWork, BuffersTogetherHaveTheFileLimit) {
+    // Three buffers of 400 MB (they may all name one file): refused from the JSON, before any
+    // file is read.
+    json doc = {{"asset", {{"version", "2.0"}}}, {"buffers", json::array()}};
+    for (int i = 0; i < 3; ++i)
+        doc["buffers"].push_back({{"byteLength", 400000000}, {"uri", "big.bin"}});
+    EXPECT_REFUSED(doc.dump(), "buffers[2]: the buffers up to here hold 1200000000 bytes, over "
+                               "drt's limit of 1024 MiB");
+}
+
+TEST(GltfWork, ImageFilesAreNotRead) {
+    // drt ignores textures: 1000 images naming a FIFO (which a read would block on) load.
+    const fs::path dir = drt::test::temp_dir("images");
+    fs::remove(dir / "texture.png");
+    ASSERT_EQ(::mkfifo((dir / "texture.png").c_str(), 0600), 0);
+    json doc = {{"asset", {{"version", "2.0"}}}, {"images", json::array()}};
+    for (int i = 0; i < 1000; ++i)
+        doc["images"].push_back({{"uri", "texture.png"}});
+    const std::string path = (dir / "textured.gltf").string();
+    std::ofstream(path) << doc.dump();
+    const Scene s = drt::load_gltf(path);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0], "images (1000) ignored");
+}
+
+TEST(GltfWork, ManyScenesCostTheirListsNotScenesTimesNodes) {
+    // 50,000 scenes of one root each among 50,000 nodes: the duplicate check is per list.
+    std::string text = R"({"asset": {"version": "2.0"}, "nodes": [{})";
+    for (int i = 1; i < 50000; ++i)
+        text += ",{}";
+    text += R"(], "scenes": [{"nodes": [0]})";
+    for (int i = 1; i < 50000; ++i) {
+        text += R"(,{"nodes": [)";
+        text += std::to_string(i);
+        text += "]}";
+    }
+    text += "]}";
+    const double t0 = cpu_seconds();
+    EXPECT_EQ(refusal(text), "");
+    EXPECT_LT(cpu_seconds() - t0, 1.0 * kSlowdown);
+}
+
 // ---- The command line --------------------------------------------------------------------------
 
 TEST(GltfHardening, TheCommandLineRefusesHostileFilesInOneLine) {
