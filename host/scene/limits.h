@@ -31,7 +31,7 @@ inline constexpr size_t kMaxJsonDepth = 64;
 // JSON values (objects, arrays, keys and scalars), counted on the raw bytes before parsing:
 // nlohmann keeps each in a 16-byte node plus its container's share (an object entry costs
 // about 80 bytes), so 2^24 values bound the parsed document to about 1.3 GiB. A scene of
-// 250,000 nodes with a mesh and a translation each has about 2.5 million.
+// 250,000 nodes with a mesh and a translation each has 1.5 million.
 inline constexpr uint64_t kMaxJsonValues = 1ull << 24;
 
 // tinygltf's model, estimated from the JSON before tinygltf builds it: each array element costs
@@ -56,7 +56,9 @@ inline constexpr uint64_t kMaxSceneSpheres = kMaxBufferBytes / kGpuSphereBytes;
 inline constexpr uint64_t kMaxUnbackedAccessorBytes = 3 * kMaxSceneTriangles * 16;
 
 // Accessor data the meshes use, decoded to floats (or 32-bit indices) once per accessor however
-// many primitives share it: 1 GiB holds 2^26 vertices with positions and normals.
+// many primitives share it: 1 GiB is five times what the triangle limit can draw (2.8 million
+// triangles x 3 vertices x 24 bytes of position and normal = 200 MB), for accessors that hold
+// more vertices than their primitives use.
 inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
 
 // Animation keys, counted over the channels: each channel keeps its own decoded times and values

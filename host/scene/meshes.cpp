@@ -101,7 +101,7 @@ class Decoded {
     const std::vector<float>& floats(int i, const std::string& where, const char* what) {
         auto it = floats_.find(i);
         if (it != floats_.end()) return it->second;
-        spend(m_.accessors[size_t(i)].count * 12);
+        spend(m_.accessors[size_t(i)].count * 3 * sizeof(float));
         std::vector<float> v = read_floats(m_, size_t(i));
         if (!std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }))
             fail(where + ": " + what + " contains NaN or infinite values");
@@ -112,7 +112,7 @@ class Decoded {
     const std::vector<uint32_t>& uints(int i, uint32_t& largest) {
         auto it = uints_.find(i);
         if (it == uints_.end()) {
-            spend(m_.accessors[size_t(i)].count * 4);
+            spend(m_.accessors[size_t(i)].count * sizeof(uint32_t));
             std::vector<uint32_t> v = read_uints(m_, size_t(i));
             const uint32_t top = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
             it = uints_.emplace(i, std::make_pair(std::move(v), top)).first;
