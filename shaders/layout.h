@@ -245,16 +245,24 @@ struct SceneGlobals {
     uint pad2;
 };
 
-// Push constants of a dispatch: which tile and which sample indices it adds.
+// Push constants of a dispatch: which tile and which sample indices it adds, and where its
+// film (the accumulation buffer) lies in the frame. A region render's film holds only the
+// region: film_width x film_height pixels from (film_x, film_y); pixels outside it are not
+// rendered. A film holding a sample range [A, B) counts its samples from count_base = A, so a
+// pixel holding c samples resumes at sample A + c.
 struct DispatchParams {
-    uint tile_x;
+    uint tile_x; // the tile's first pixel, in the frame
     uint tile_y;
     uint sample_start;
     uint sample_count;
     uint keep_cut; // 1: keep a pixel's first sample even if the loop limit cuts it short
+    uint count_base;
+    uint film_x;
+    uint film_y;
+    uint film_width;
+    uint film_height;
     uint pad0;
     uint pad1;
-    uint pad2;
 };
 
 // The accumulation buffer (BINDING_ACCUM), ACCUM_UVEC4S_PER_PIXEL uvec4s a pixel: the sums of its
@@ -402,6 +410,7 @@ DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, strata, 132); DRT_AT(SceneGlobals, loop_probe, 152);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
+DRT_AT(DispatchParams, count_base, 20); DRT_AT(DispatchParams, film_width, 32);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);
 DRT_AT(DisplayParams, scale, 8); DRT_AT(DisplayParams, preview_divisor, 24);
 #undef DRT_AT
@@ -416,7 +425,7 @@ static_assert(sizeof(PunctualLight) == 64);
 static_assert(sizeof(MotionKey) == 64);
 static_assert(sizeof(MotionTrack) == 16);
 static_assert(sizeof(SceneGlobals) % 16 == 0);
-static_assert(sizeof(DispatchParams) == 32);
+static_assert(sizeof(DispatchParams) == 48);
 static_assert(sizeof(AdaptiveParams) == 64);
 } // namespace drt::gpu
 #endif

@@ -17,11 +17,16 @@ layout(push_constant) uniform Push { DispatchParams params; };
 void main() {
     uvec2 px = gl_GlobalInvocationID.xy + uvec2(params.tile_x, params.tile_y);
     if (px.x >= globals.width || px.y >= globals.height) return;
+    // The sampler is keyed by the frame's pixel index, the film by the pixel's slot in the
+    // film's region, so a region renders exactly the samples the whole frame would.
+    uvec2 f = px - uvec2(params.film_x, params.film_y); // left of or above the film: wraps
+    if (f.x >= params.film_width || f.y >= params.film_height) return;
     uint pixel = px.y * globals.width + px.x;
+    uint slot = f.y * params.film_width + f.x;
 
     // The pixel resumes at its own count: normally sample_start, more if an earlier round of
     // this pass already added some.
-    uint first = max(samples_in(pixel), params.sample_start);
+    uint first = max(params.count_base + samples_in(slot), params.sample_start);
     uint last = params.sample_start + params.sample_count;
     FilmSum sum = FILM_ZERO; // exact: the same bits however the samples are split (film.glsl)
     uint rays = 0u;
@@ -54,7 +59,7 @@ void main() {
         }
         ++index;
     } while (index < last && !stopped);
-    if (done > 0u) accumulate(pixel, sum, done);
+    if (done > 0u) accumulate(slot, sum, done);
     if (first + done < last) atomicAdd(stats[STAT_PIXELS_BEHIND], 1u);
     if (done == 0u && first < last) atomicAdd(stats[STAT_PIXELS_STUCK], 1u);
     if (cut > 0u) atomicAdd(stats[STAT_SAMPLES_CUT], cut);

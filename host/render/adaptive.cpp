@@ -95,7 +95,8 @@ AdaptiveSampler::AdaptiveSampler(vk::Context& ctx, std::vector<vk::Buffer>& rend
         p = std::make_unique<vk::ComputePipeline>(
             ctx, std::span<const uint32_t>(adaptive_spv, sizeof(adaptive_spv) / sizeof(uint32_t)),
             bindings, static_cast<uint32_t>(sizeof(gpu::AdaptiveParams)), spec);
-        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) p->bind_buffer(i, render_[i]);
+        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i)
+            p->bind_buffer(i, render_[i]);
         p->bind_buffer(gpu::ADAPTIVE_BINDING_COLOR, color_);
         p->bind_buffer(gpu::ADAPTIVE_BINDING_STATE, state_);
         p->bind_buffer(gpu::ADAPTIVE_BINDING_LIST, list_);
@@ -137,8 +138,8 @@ void AdaptiveSampler::dispatch(VkCommandBuffer cmd, gpu::AdaptiveParams p, uint3
     }
 }
 
-
-AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
+AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed, uint32_t row_lo,
+                                    uint32_t row_hi) {
     AdaptiveStats st;
     const uint32_t S = 1u << settings_.depth;
     gpu::AdaptiveParams p{};
@@ -159,14 +160,21 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
     // sized by the level's decide. Bounded work per submit; counters restart every band (32
     // bits on the device) and the host keeps 64-bit totals.
     uint32_t previous_rows = 0;
-    for (uint32_t r0 = 0; r0 < p.cells_y; r0 += band_rows_) {
+    // The cell rows pixel rows [row_lo, row_hi) need (a shifted cell row r covers pixel rows r - 1
+    // and r), in the bands the whole pass has: a region render starts at the band holding its first
+    // cell row, traced afresh (points are pure functions of their lattice index, so a carried row
+    // and a retraced one are the same bits), and ends with the band of its last.
+    row_hi = std::min(row_hi, height_);
+    const uint32_t c1 = std::min(p.cells_y, pass == 0 ? row_hi : row_hi + 1);
+    const uint32_t first_band = std::min(row_lo, c1) / band_rows_ * band_rows_;
+    for (uint32_t r0 = first_band; r0 < c1; r0 += band_rows_) {
         p.band_row0 = r0;
         p.band_rows = std::min(band_rows_, p.cells_y - r0);
         const VkDeviceSize lattice_rows = VkDeviceSize(S) * p.band_rows + 1;
         VkCommandBuffer cmd = ctx_.begin_commands();
         vkCmdFillBuffer(cmd, stats.handle(), 0, VK_WHOLE_SIZE, 0);
         timer_.begin(cmd);
-        if (r0 == 0) {
+        if (r0 == first_band) {
             vkCmdFillBuffer(cmd, state_.handle(), 0, 4 * row * lattice_rows, 0);
         } else {
             // The previous band's last lattice row is this band's first: carried, not retraced.
@@ -217,7 +225,7 @@ AdaptiveStats AdaptiveSampler::pass(uint32_t pass, uint32_t seed) {
         uint32_t y1 = std::min(height_, r0 + p.band_rows);
         p.pixel_row0 = y0;
         if (y1 > y0) dispatch(cmd, p, width_ * (y1 - y0));
-        if (r0 + p.band_rows >= p.cells_y) { // the last band: the pass is complete
+        if (r0 + p.band_rows >= c1) { // the last band: the pass is complete
             barrier(cmd);
             p.mode = gpu::ADAPTIVE_COMMIT;
             dispatch(cmd, p, width_ * height_);

@@ -29,8 +29,8 @@ struct AdaptiveSettings {
 struct AdaptiveStats {
     uint64_t primary_rays = 0; // lattice points traced
     uint64_t total_rays = 0;   // every ray, secondary and shadow rays included
-    uint64_t cut_samples = 0; // points the loop limit cut short (bindings.glsl)
-    double seconds = 0.0;     // device time (timestamps; host time where there are none)
+    uint64_t cut_samples = 0;  // points the loop limit cut short (bindings.glsl)
+    double seconds = 0.0;      // device time (timestamps; host time where there are none)
 };
 
 class AdaptiveSampler {
@@ -44,8 +44,11 @@ class AdaptiveSampler {
     AdaptiveSampler& operator=(const AdaptiveSampler&) = delete;
 
     // Pass `pass` (the sample index): adds every pixel's area-weighted estimate with count 1
-    // to the accumulation buffer.
-    AdaptiveStats pass(uint32_t pass, uint32_t seed);
+    // to the accumulation buffer. Only pixel rows [row_lo, row_hi) are sure to be right: a region
+    // render traces just the bands of cell rows they need (the bands the whole pass would
+    // have, so their bits are the whole pass's); the other rows get counts, not estimates.
+    AdaptiveStats pass(uint32_t pass, uint32_t seed, uint32_t row_lo = 0,
+                       uint32_t row_hi = UINT32_MAX);
 
     // The lattice's offset of a pass, in pixels, in [0, 1)^2: 0 for pass 0 (the classic
     // pixel-corner lattice), then the R2 sequence (Roberts 2018) rotated by a hash of the seed.

@@ -12,8 +12,7 @@ std::vector<VkDescriptorType> render_bindings() {
     b[gpu::BINDING_GLOBALS] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_TRIANGLES, gpu::BINDING_SPHERES,
                        gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS, gpu::BINDING_LIGHTS,
-                       gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
-                       gpu::BINDING_MOTION_KEYS})
+                       gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS, gpu::BINDING_MOTION_KEYS})
         b[t] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     return b;
 }
@@ -48,14 +47,14 @@ static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const cha
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
-                                     const gpu::SceneGlobals& globals) {
+                                     const gpu::SceneGlobals& globals, uint64_t film_pixels) {
     std::vector<vk::Buffer> b(gpu::BINDING_COUNT);
     b[gpu::BINDING_GLOBALS] =
         vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "globals");
     b[gpu::BINDING_GLOBALS].upload(&globals, sizeof(globals));
     b[gpu::BINDING_NODES] = texels(ctx, flat.nodes, "BVH nodes");
-    b[gpu::BINDING_PRIM_INDEX] = upload(ctx, flat.prim_index, "BVH primitive index",
-                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    b[gpu::BINDING_PRIM_INDEX] =
+        upload(ctx, flat.prim_index, "BVH primitive index", VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     b[gpu::BINDING_TRIANGLES] = texels(ctx, flat.triangles, "triangles");
     b[gpu::BINDING_NORMALS] = texels(ctx, flat.normals, "normals");
     b[gpu::BINDING_SPHERES] = texels(ctx, flat.spheres, "spheres");
@@ -64,7 +63,7 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
-    uint64_t pixels = uint64_t(globals.width) * globals.height;
+    uint64_t pixels = film_pixels > 0 ? film_pixels : uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
     b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),

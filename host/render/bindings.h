@@ -22,8 +22,9 @@ bool has_loop_limit(const vk::Context& ctx);
 std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
                                             uint32_t sampler, uint32_t light_samples);
 
-// A flattened scene in buffers indexed by binding, with the accumulation sized for the image.
+// A flattened scene in buffers indexed by binding, with the accumulation sized for
+// film_pixels (0: the whole image; a region render's film holds only the region).
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
-                                     const gpu::SceneGlobals& globals);
+                                     const gpu::SceneGlobals& globals, uint64_t film_pixels = 0);
 
 } // namespace drt

@@ -26,8 +26,8 @@ constexpr double PASS_TARGET_SECONDS = 0.5;
 gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
                                const RenderSettings& settings) {
     gpu::SceneGlobals g{};
-    pack_camera(settings.camera ? *settings.camera : scene.camera, settings.width,
-                settings.height, !flat.tracks.empty(), g);
+    pack_camera(settings.camera ? *settings.camera : scene.camera, settings.width, settings.height,
+                !flat.tracks.empty(), g);
     g.background = glm::vec4(scene.background, 0.0f);
     g.width = settings.width;
     g.height = settings.height;
@@ -43,25 +43,42 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     return g;
 }
 
-std::unique_ptr<Renderer> make_renderer(vk::Context& ctx, const Scene& scene,
-                                        const FlatScene& flat, const RenderSettings& settings) {
+std::unique_ptr<Renderer> make_renderer(vk::Context& ctx, const Scene& scene, const FlatScene& flat,
+                                        const RenderSettings& settings) {
     return std::make_unique<Renderer>(ctx, flat, make_globals(scene, flat, settings), settings);
+}
+
+// The settings' region within the frame, or the whole frame.
+static Region checked_region(const RenderSettings& s) {
+    const Region r = resolve_region(s.region, s.width, s.height);
+    if (r.x0 >= r.x1 || r.y0 >= r.y1 || r.x1 > s.width || r.y1 > s.height)
+        throw Error("region " + r.str() + " is not a part of the " + std::to_string(s.width) +
+                    " x " + std::to_string(s.height) +
+                    " frame (X0 < X1 <= width, Y0 < Y1 <= "
+                    "height)");
+    return r;
 }
 
 Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlobals& globals,
                    const RenderSettings& settings)
     : ctx_(ctx), globals_(globals), features_(scene_features(flat, globals)),
-      sampler_(settings.sampler), buffers_(upload_scene(ctx, flat, globals)), timer_(ctx) {
+      sampler_(settings.sampler), spp_(settings.spp), first_sample_(settings.first_sample),
+      region_(checked_region(settings)),
+      film_rect_(settings.sampler == gpu::SAMPLER_ADAPTIVE
+                     ? Region{0, 0, settings.width, settings.height}
+                     : region_),
+      buffers_(upload_scene(ctx, flat, globals, film_rect_.pixels())), timer_(ctx) {
     if (settings.sampler == gpu::SAMPLER_ADAPTIVE) {
-        adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, features_,
-                                                      settings.light_samples, globals.width,
-                                                      globals.height, settings.adaptive);
+        adaptive_ =
+            std::make_unique<AdaptiveSampler>(ctx, buffers_, features_, settings.light_samples,
+                                              globals.width, globals.height, settings.adaptive);
     } else {
         pipeline_ = std::make_unique<vk::ComputePipeline>(
             ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
             render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)),
             render_specialization(ctx, features_, settings.sampler, settings.light_samples));
-        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
+        for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i)
+            pipeline_->bind_buffer(i, buffers_[i]);
     }
     reset();
 }
@@ -70,7 +87,7 @@ Renderer::~Renderer() = default;
 
 void Renderer::reset() {
     buffers_[gpu::BINDING_ACCUM].fill_zero();
-    samples_done_ = 0;
+    samples_done_ = first_sample_;
     primary_rays_ = 0;
     total_rays_ = 0;
     device_seconds_ = 0.0;
@@ -86,6 +103,8 @@ void Renderer::set_globals(const gpu::SceneGlobals& globals) {
 
 void Renderer::render_bands(uint32_t first_sample, uint32_t samples,
                             std::span<const uint32_t> band_starts, uint32_t band_rows) {
+    if (region_ != Region{0, 0, globals_.width, globals_.height})
+        throw Error("Renderer::render_bands renders the whole frame, not a region");
     if (band_rows == 0 || band_rows > TILE || band_rows % gpu::WORKGROUP_SIZE_Y != 0)
         throw Error("Renderer::render_bands: band_rows must be a multiple of 8 up to 256");
     if (adaptive_) {
@@ -108,7 +127,7 @@ void Renderer::count_cut(uint64_t cut) {
 
 void Renderer::adaptive_passes(uint32_t first_pass, uint32_t passes) {
     for (uint32_t i = 0; i < passes; ++i) {
-        AdaptiveStats st = adaptive_->pass(first_pass + i, globals_.seed);
+        AdaptiveStats st = adaptive_->pass(first_pass + i, globals_.seed, region_.y0, region_.y1);
         primary_rays_ += st.primary_rays;
         total_rays_ += st.total_rays;
         device_seconds_ += st.seconds;
@@ -116,8 +135,8 @@ void Renderer::adaptive_passes(uint32_t first_pass, uint32_t passes) {
     }
 }
 
-void Renderer::pass(uint32_t first_sample, uint32_t samples,
-                    std::span<const uint32_t> band_starts, uint32_t band_rows) {
+void Renderer::pass(uint32_t first_sample, uint32_t samples, std::span<const uint32_t> band_starts,
+                    uint32_t band_rows) {
     // Again until no pixel is behind (shaders/bindings.glsl, "lavapipe's loop limit"). A round
     // in which some pixel finished no sample is followed by one that keeps each pixel's first
     // sample even if the limit cuts it, so every round makes progress.
@@ -131,8 +150,8 @@ void Renderer::pass(uint32_t first_sample, uint32_t samples,
 }
 
 Renderer::Round Renderer::dispatch_round(uint32_t first_sample, uint32_t samples,
-                                         std::span<const uint32_t> band_starts,
-                                         uint32_t band_rows, bool keep_cut) {
+                                         std::span<const uint32_t> band_starts, uint32_t band_rows,
+                                         bool keep_cut) {
     VkCommandBuffer cmd = ctx_.begin_commands();
     // The kernel counts rays in 32 bits; a pass stays far below 2^32, so counters restart every
     // pass and the host keeps the 64-bit totals.
@@ -144,19 +163,31 @@ Renderer::Round Renderer::dispatch_round(uint32_t first_sample, uint32_t samples
                          0, 1, &fill, 0, nullptr, 0, nullptr);
     timer_.begin(cmd);
     // One dispatch per tile; tiles touch disjoint pixels, so they need no barrier between them.
-    auto rows = [&](uint32_t y, uint32_t tile_rows) {
-        for (uint32_t x = 0; x < globals_.width; x += TILE) {
-            gpu::DispatchParams p{x, y, first_sample, samples, keep_cut ? 1u : 0u, 0, 0, 0};
-            uint32_t w = std::min(TILE, globals_.width - x);
-            uint32_t h = std::min(tile_rows, globals_.height - y);
+    // Tiles start at the region's corner; the kernel leaves pixels outside the film alone.
+    const Region& f = film_rect_;
+    auto rows = [&](uint32_t y, uint32_t tile_rows, uint32_t y_end) {
+        for (uint32_t x = region_.x0; x < region_.x1; x += TILE) {
+            const gpu::DispatchParams p{.tile_x = x,
+                                        .tile_y = y,
+                                        .sample_start = first_sample,
+                                        .sample_count = samples,
+                                        .keep_cut = keep_cut ? 1u : 0u,
+                                        .count_base = first_sample_,
+                                        .film_x = f.x0,
+                                        .film_y = f.y0,
+                                        .film_width = f.width(),
+                                        .film_height = f.height()};
+            uint32_t w = std::min(TILE, region_.x1 - x);
+            uint32_t h = std::min(tile_rows, y_end - y);
             pipeline_->dispatch(cmd, &p, (w + gpu::WORKGROUP_SIZE_X - 1) / gpu::WORKGROUP_SIZE_X,
                                 (h + gpu::WORKGROUP_SIZE_Y - 1) / gpu::WORKGROUP_SIZE_Y);
         }
     };
     if (band_starts.empty())
-        for (uint32_t y = 0; y < globals_.height; y += TILE) rows(y, TILE);
+        for (uint32_t y = region_.y0; y < region_.y1; y += TILE)
+            rows(y, TILE, region_.y1);
     for (uint32_t y : band_starts)
-        if (y < globals_.height) rows(y, band_rows);
+        if (y < globals_.height) rows(y, band_rows, globals_.height);
     vk::compute_barrier(cmd);
     timer_.end(cmd);
     device_seconds_ += timer_.submit_and_wait(cmd);
@@ -168,7 +199,8 @@ Renderer::Round Renderer::dispatch_round(uint32_t first_sample, uint32_t samples
     return {counts[gpu::STAT_PIXELS_BEHIND], counts[gpu::STAT_PIXELS_STUCK]};
 }
 
-void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress) {
+void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress,
+                      const std::function<bool()>& stop) {
     uint32_t done = 0;
     uint32_t batch = 1;
     auto start = std::chrono::steady_clock::now();
@@ -186,24 +218,72 @@ void Renderer::render(uint32_t samples, const std::function<void(const Progress&
         done += k;
         // Grow or shrink the batch towards the target pass time (at most doubling a step).
         double per_sample = dt / k;
-        uint32_t ideal = per_sample > 0.0
-                             ? static_cast<uint32_t>(std::clamp(PASS_TARGET_SECONDS / per_sample,
-                                                                1.0, 4096.0))
-                             : 4096u;
+        uint32_t ideal =
+            per_sample > 0.0
+                ? static_cast<uint32_t>(std::clamp(PASS_TARGET_SECONDS / per_sample, 1.0, 4096.0))
+                : 4096u;
         batch = std::clamp(ideal, 1u, std::max(1u, 2 * k));
         if (progress)
-            progress({done, samples,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                          .count()});
+            progress(
+                {done, samples,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+        if (stop && stop()) break;
     }
 }
 
 std::vector<FilmPixel> Renderer::film() {
-    std::vector<FilmPixel> f(uint64_t(globals_.width) * globals_.height);
-    buffers_[gpu::BINDING_ACCUM].download(f.data(), f.size() * sizeof(FilmPixel));
+    std::vector<FilmPixel> f(film_rect_.pixels());
+    if (film_rect_ == region_) {
+        buffers_[gpu::BINDING_ACCUM].download(f.data(), f.size() * sizeof(FilmPixel));
+        return f;
+    }
+    // The adaptive sampler's film is the whole frame; the region is a part of its rows.
+    const uint64_t row = film_rect_.width();
+    std::vector<FilmPixel> rows(row * region_.height());
+    buffers_[gpu::BINDING_ACCUM].download(rows.data(), rows.size() * sizeof(FilmPixel),
+                                          region_.y0 * row * sizeof(FilmPixel));
+    f.resize(region_.pixels());
+    for (uint32_t y = 0; y < region_.height(); ++y)
+        std::copy_n(rows.begin() + y * row + region_.x0, region_.width(),
+                    f.begin() + uint64_t(y) * region_.width());
     return f;
 }
 
-std::vector<float> Renderer::image() { return mean_image(film()); }
+void Renderer::load_film(const std::vector<FilmPixel>& film) {
+    if (film.size() != region_.pixels())
+        throw Error("a film of " + std::to_string(film.size()) +
+                    " pixels cannot continue a "
+                    "region of " +
+                    std::to_string(region_.pixels()));
+    uint32_t least = UINT32_MAX, most = 0;
+    for (const FilmPixel& p : film) {
+        least = std::min(least, p.count.x);
+        most = std::max(most, p.count.x);
+    }
+    const uint32_t room = spp_ > first_sample_ ? spp_ - first_sample_ : 0;
+    if (most > room)
+        throw Error("the film holds " + std::to_string(most) +
+                    " samples in a pixel, more than "
+                    "the " +
+                    std::to_string(room) + " it is for");
+    // An adaptive pass adds one sample to every pixel: its films are always even.
+    if (adaptive_ && least != most)
+        throw Error("an adaptive film holds the same number of passes in every pixel");
+    reset();
+    if (film_rect_ == region_) {
+        buffers_[gpu::BINDING_ACCUM].upload(film.data(), film.size() * sizeof(FilmPixel));
+    } else {
+        const uint64_t row = film_rect_.width();
+        for (uint32_t y = 0; y < region_.height(); ++y)
+            buffers_[gpu::BINDING_ACCUM].upload(
+                film.data() + uint64_t(y) * region_.width(), region_.width() * sizeof(FilmPixel),
+                ((region_.y0 + y) * row + region_.x0) * sizeof(FilmPixel));
+    }
+    samples_done_ = first_sample_ + least;
+}
+
+std::vector<float> Renderer::image() {
+    return mean_image(film());
+}
 
 } // namespace drt

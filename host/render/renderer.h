@@ -29,9 +29,14 @@ struct RenderSettings {
     uint32_t sampler = gpu::SAMPLER_JITTERED;
     uint32_t max_bounces = 8;
     uint32_t seed = 0;
-    uint32_t light_samples = 1; // area-light samples per diffuse hit; 0: BSDF sampling only
-    AdaptiveSettings adaptive;  // with SAMPLER_ADAPTIVE
+    uint32_t light_samples = 1;   // area-light samples per diffuse hit; 0: BSDF sampling only
+    AdaptiveSettings adaptive;    // with SAMPLER_ADAPTIVE
     std::optional<Camera> camera; // the scene's when empty (the viewer moves its own)
+    // A piece of the render (README "Rendering on a cluster"): its samples start at index
+    // first_sample (a --sample-range's A; strata stay spp's), and its film holds only
+    // `region` of the frame (Region{}: all of it).
+    uint32_t first_sample = 0;
+    Region region;
 };
 
 // The per-render constants of the kernels.
@@ -54,12 +59,14 @@ class Renderer {
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    void reset(); // zero the accumulation and the ray counters
+    void reset(); // zero the accumulation and the ray counters; samples_done() = first_sample
     // New camera, bounces, ... for the same scene, image size and features (the viewer); resets.
     void set_globals(const gpu::SceneGlobals& globals);
     // Adds `samples` per pixel, sample indices continuing from samples_done(). Calls
-    // `progress` after each submitted pass.
-    void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {});
+    // `progress` after each submitted pass, then `stop`: true ends the render there, between
+    // passes, every pixel holding samples_done() - first_sample samples.
+    void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {},
+                const std::function<bool()>& stop = {});
     // The viewer's partial pass, for when one sample of the whole image takes longer than a
     // frame: adds `samples` (indices from first_sample) to the rows [y, y + band_rows) for each
     // y in band_starts, in one submit (adaptive: whole passes, added by the call whose bands
@@ -69,10 +76,18 @@ class Renderer {
     // exact).
     void render_bands(uint32_t first_sample, uint32_t samples,
                       std::span<const uint32_t> band_starts, uint32_t band_rows);
-    // Mean radiance, RGBA float, row 0 at the top, A = 1.
+    // Mean radiance of the region's pixels, RGBA float, row 0 at the top, A = 1.
     std::vector<float> image();
-    // The exact per-pixel sums and counts behind it (render/film.h).
+    // The exact per-pixel sums and counts behind it (render/film.h), the region's pixels row
+    // by row; a count is the samples the film holds, from first_sample on.
     std::vector<FilmPixel> film();
+    // Continues a film that film() returned (a checkpoint): its pixels become the
+    // accumulation and samples_done() = first_sample + their least count. Counts above the
+    // render's spp - first_sample are refused.
+    void load_film(const std::vector<FilmPixel>& film);
+    // The pixels this Renderer renders, in the frame (settings.region resolved).
+    const Region& region() const { return region_; }
+    uint32_t first_sample() const { return first_sample_; }
 
     uint32_t samples_done() const { return samples_done_; }
     uint64_t primary_rays() const { return primary_rays_; }
@@ -105,6 +120,11 @@ class Renderer {
     gpu::SceneGlobals globals_;
     uint32_t features_;
     uint32_t sampler_;
+    uint32_t spp_;          // the render's total (the strata), bounding a loaded film's counts
+    uint32_t first_sample_; // samples_done() after reset()
+    Region region_;         // the pixels rendered
+    Region film_rect_;      // the pixels the accumulation buffer holds: the region, or the
+                            // whole frame for the adaptive sampler (its lattice is the frame's)
     std::vector<vk::Buffer> buffers_; // indexed by BINDING_*
     std::unique_ptr<vk::ComputePipeline> pipeline_;
     std::unique_ptr<AdaptiveSampler> adaptive_; // only for SAMPLER_ADAPTIVE
@@ -118,7 +138,7 @@ class Renderer {
 };
 
 // Globals from the scene and settings, then the Renderer: what every front end calls.
-std::unique_ptr<Renderer> make_renderer(vk::Context& ctx, const Scene& scene,
-                                        const FlatScene& flat, const RenderSettings& settings);
+std::unique_ptr<Renderer> make_renderer(vk::Context& ctx, const Scene& scene, const FlatScene& flat,
+                                        const RenderSettings& settings);
 
 } // namespace drt
