@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(drt LANGUAGES CXX)
+project(drt VERSION 0.9.0 LANGUAGES CXX)
 
 # The one build: host C++20, GLSL compute kernels compiled to SPIR-V and embedded in the binary.
 set(CMAKE_CXX_STANDARD 20)
@@ -72,6 +72,16 @@ foreach(module ${DRT_GLSL_MODULES})
 endforeach()
 add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV} ${DRT_MODULE_CHECKS})
 
+# drt's version and commit, regenerated at every build (cmake/version.cmake): partials
+# record which build rendered them.
+set(DRT_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/drt_version.h)
+add_custom_target(drt_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DOUT=${DRT_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${DRT_VERSION_HEADER}
+  COMMENT "drt version"
+  VERBATIM)
+
 # The host, one concept a file (README "How it works"): app/ (the commands), scene/ (reading
 # glTF, one file per thing it reads: host/scene/gltf_internal.h lists them), render/ (packing
 # for the kernels, the BVH, the renderer), vk/ (Vulkan), image/ (EXR, PNG), viewer/ (the
@@ -79,10 +89,14 @@ add_custom_target(drt_shaders DEPENDS ${DRT_SPIRV} ${DRT_MODULE_CHECKS})
 file(GLOB DRT_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/scene/*.cpp)
 add_library(drt_core STATIC
   host/app/cli.cpp
+  host/app/identity.cpp
+  host/app/interrupt.cpp
+  host/app/merge.cpp
   host/app/options.cpp
   host/app/setup.cpp
   host/app/stats.cpp
   host/image/image_io.cpp
+  host/image/partial.cpp
   host/render/adaptive.cpp
   host/render/bindings.cpp
   host/render/bvh.cpp
@@ -108,9 +122,9 @@ add_library(drt_core STATIC
   host/vk/pipeline.cpp
   host/vk/swapchain.cpp
   host/vk/timer.cpp)
-add_dependencies(drt_core drt_shaders)
+add_dependencies(drt_core drt_shaders drt_version)
 target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/shaders
-                           ${CMAKE_BINARY_DIR}/spirv)
+                           ${CMAKE_BINARY_DIR}/spirv ${CMAKE_BINARY_DIR}/generated)
 target_compile_options(drt_core PRIVATE ${DRT_WARNINGS})
 target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
 target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm TinyGLTF::TinyGLTF

@@ -1,9 +1,14 @@
-// cli.cpp — what each command does, from options to files: load, flatten, render, write.
+// cli.cpp — what each command does, from options to files: load, flatten, render, write (a
+// partial for a piece of a render, a checkpoint when interrupted); merge is app/merge.cpp.
 #include "app/cli.h"
 
+#include "app/identity.h"
+#include "app/interrupt.h"
+#include "app/merge.h"
 #include "app/setup.h"
 #include "app/stats.h"
 #include "image/image_io.h"
+#include "image/partial.h"
 #include "render/features.h"
 #include "render/renderer.h"
 #include "viewer/viewer.h"
@@ -26,48 +31,157 @@ static void check_writable(const std::string& path) {
         throw Error("cannot write " + path + ": no directory " + dir.string());
 }
 
+using Clock = std::chrono::steady_clock;
+static double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// --resume: the partial must be a piece of this very render (same scene bytes, options,
+// camera, range and region); its film becomes the accumulation.
+static PartialInfo resume(const std::string& path, const PartialInfo& want, Renderer& renderer) {
+    Partial p = read_partial(path);
+    const auto have = render_fields(p.info), ours = render_fields(want);
+    for (size_t k = 0; k < have.size(); ++k)
+        if (have[k].second != ours[k].second)
+            throw Error(path + " is a piece of another render: its " + have[k].first + " is '" +
+                        have[k].second + "', this render's '" + ours[k].second +
+                        "' (--resume continues a render with the options it was started with)");
+    if (p.info.range != want.range || p.info.region != want.region)
+        throw Error(path + " holds samples " + p.info.range.str() + " of region " +
+                    p.info.region.str() + "; this render is for samples " + want.range.str() +
+                    " of region " + want.region.str());
+    if (p.info.device != want.device || p.info.version != want.version)
+        std::fprintf(stderr,
+                     "drt: warning: %s was rendered by drt %s on %s; continuing with drt %s on "
+                     "%s, the result may differ from an uninterrupted render by rounding\n",
+                     path.c_str(), p.info.version.c_str(), p.info.device.c_str(),
+                     want.version.c_str(), want.device.c_str());
+    renderer.load_film(p.film);
+    return p.info;
+}
+
 int run_render(const Options& o) {
-    auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
+    catch_interrupts();
     check_writable(o.out);
     if (!o.png.empty()) check_writable(o.png);
     if (!o.stats.empty()) check_writable(o.stats);
+    const bool piece = o.sample_range || o.region; // --out is a partial
+    const std::string checkpoint = o.checkpoint ? checkpoint_path(o.out) : "";
+    RenderStats st;
+
+    auto t = Clock::now();
     Scene scene = load_scene(o);
+    const bool identified = piece || o.checkpoint || !o.resume.empty();
+    const std::string hash = identified ? scene_hash(o.scene) : "";
+    st.seconds_load = since(t);
     const RenderSettings settings = render_settings(o, scene);
+    t = Clock::now();
     vk::Context ctx(vk::ContextOptions{o.device, o.validate, {}, {}});
+    st.seconds_device = since(t);
+    t = Clock::now();
     FlatScene flat = flatten(scene);
+    st.seconds_bvh = since(t);
+    t = Clock::now();
     std::unique_ptr<Renderer> made = make_renderer(ctx, scene, flat, settings);
     Renderer& renderer = *made;
+    st.seconds_pipelines = since(t);
+
+    const uint32_t end = o.sample_range ? o.sample_range->end : o.spp;
+    PartialInfo info = identify_render(o.scene, hash, o.camera, settings, renderer.globals(), end,
+                                       device_description(ctx));
+    // Work recorded by the partial resumed, so the pieces' totals stay whole.
+    double seconds_before = 0.0;
+    uint64_t primary_before = 0, rays_before = 0;
+    if (!o.resume.empty()) {
+        PartialInfo before = resume(o.resume, info, renderer);
+        seconds_before = before.seconds_render;
+        primary_before = before.primary_rays;
+        rays_before = before.rays_total;
+    }
+    auto film_of = [&] {
+        Partial p{info, renderer.film()};
+        p.info.seconds_render = seconds_before + renderer.device_seconds();
+        p.info.primary_rays = primary_before + renderer.primary_rays();
+        p.info.rays_total = rays_before + renderer.total_rays();
+        return p;
+    };
 
     // Progress on stderr, once the render has run a second, where stderr is a terminal (a line
     // redrawn with \r means nothing in a log; scripts and tests read one line per message).
     const bool terminal = isatty(STDERR_FILENO);
     bool shown = false;
-    renderer.render(o.spp, [&](const Progress& p) {
-        if (!terminal || (p.seconds < 1.0 && !shown)) return;
-        shown = true;
-        double rate = p.samples_done / p.seconds;
-        double eta = (p.samples_total - p.samples_done) / std::max(rate, 1e-9);
-        std::fprintf(stderr, "\rdrt: %u/%u spp  %.2f spp/s  ETA %.0f s   ", p.samples_done,
-                     p.samples_total, rate, eta);
-    });
+    auto last_checkpoint = Clock::now();
+    t = Clock::now();
+    if (!interrupted() && renderer.samples_done() < end)
+        renderer.render(
+            end - renderer.samples_done(),
+            [&](const Progress& p) {
+                if (!terminal || (p.seconds < 1.0 && !shown)) return;
+                shown = true;
+                double rate = p.samples_done / p.seconds;
+                double eta = (p.samples_total - p.samples_done) / std::max(rate, 1e-9);
+                std::fprintf(stderr, "\rdrt: %u/%u spp  %.2f spp/s  ETA %.0f s   ", p.samples_done,
+                             p.samples_total, rate, eta);
+            },
+            [&] {
+                if (interrupted()) return true;
+                // Every --checkpoint seconds (0: on a signal only), between passes.
+                if (o.checkpoint && *o.checkpoint > 0.0 &&
+                    since(last_checkpoint) >= *o.checkpoint && renderer.samples_done() < end) {
+                    write_partial(checkpoint, film_of());
+                    last_checkpoint = Clock::now();
+                }
+                return false;
+            });
+    st.seconds_passes = since(t);
     if (shown) std::fprintf(stderr, "\n");
 
-    Image image{settings.width, settings.height, renderer.image()};
-    write_exr(o.out, image);
+    if (renderer.samples_done() < end) { // stopped by SIGINT or SIGTERM
+        const int signal = interrupted();
+        const uint32_t done = renderer.samples_done() - settings.first_sample;
+        const uint32_t total = end - settings.first_sample;
+        if (!checkpoint.empty()) {
+            write_partial(checkpoint, film_of());
+            std::fprintf(stderr,
+                         "drt: interrupted by %s after %u of %u samples per pixel; the render so "
+                         "far is in %s (continue it with --resume %s)\n",
+                         signal_name(signal), done, total, checkpoint.c_str(), checkpoint.c_str());
+        } else {
+            std::fprintf(stderr,
+                         "drt: interrupted by %s after %u of %u samples per pixel; nothing "
+                         "written (--checkpoint SECONDS keeps the render so far)\n",
+                         signal_name(signal), done, total);
+        }
+        return 128 + signal;
+    }
+
+    t = Clock::now();
+    const Region& region = renderer.region();
+    Partial result = film_of();
+    Image image{region.width(), region.height(), mean_image(result.film)};
+    if (piece)
+        write_partial(o.out, result);
+    else
+        write_exr(o.out, image);
     if (!o.png.empty()) write_png(o.png, image, o.exposure);
+    st.seconds_write = since(t);
+    // The checkpoint is superseded by the finished output.
+    if (!checkpoint.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(checkpoint, ec);
+    }
     if (!o.stats.empty()) {
-        RenderStats s;
-        s.width = settings.width;
-        s.height = settings.height;
-        s.spp = renderer.samples_done();
-        s.sampler = sampler_name(o.sampler);
-        s.seconds_render = renderer.device_seconds();
-        s.seconds_total =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        s.primary_rays = renderer.primary_rays();
-        s.rays_total = renderer.total_rays();
-        s.device = ctx.device_name();
-        write_stats(o.stats, s);
+        st.width = settings.width;
+        st.height = settings.height;
+        st.spp = renderer.samples_done();
+        st.sampler = sampler_name(o.sampler);
+        st.seconds_render = renderer.device_seconds();
+        st.primary_rays = renderer.primary_rays();
+        st.rays_total = renderer.total_rays();
+        st.device = ctx.device_name();
+        st.seconds_total = since(t0);
+        write_stats(o.stats, st);
     }
     return 0;
 }
@@ -85,7 +199,8 @@ int run_info(const Options& o) {
     std::printf("area lights  %zu\n", flat.lights.size());
     std::printf("punctual     %zu\n", scene.punctual_lights.size());
     std::printf("cameras      %zu", scene.camera_names.size());
-    for (const auto& n : scene.camera_names) std::printf(" [%s]", n.c_str());
+    for (const auto& n : scene.camera_names)
+        std::printf(" [%s]", n.c_str());
     std::printf("\n");
     std::printf("camera       %s at (%g, %g, %g) yfov %g rad aspect %g aperture %g focus %g "
                 "shutter [%g, %g]\n",
@@ -96,9 +211,8 @@ int run_info(const Options& o) {
     std::printf("background   (%g, %g, %g)\n", scene.background.x, scene.background.y,
                 scene.background.z);
     std::printf("animations   %u moving %u nodes\n", scene.animation_count, scene.animated_nodes);
-    std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
-                scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,
-                scene.bounds_hi.z);
+    std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x, scene.bounds_lo.y,
+                scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y, scene.bounds_hi.z);
     std::printf("features     %s\n", feature_list(features).c_str());
     std::printf("bvh          %zu nodes, depth %u, SAH cost %.3f, built in %.3f s\n",
                 flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds);
@@ -124,9 +238,14 @@ int run_cli(int argc, char** argv) {
             return 0;
         }
         int rc = 0;
-        if (o.command == "render") rc = run_render(o);
-        else if (o.command == "info") rc = run_info(o);
-        else rc = run_view(o);
+        if (o.command == "render")
+            rc = run_render(o);
+        else if (o.command == "merge")
+            rc = run_merge(o);
+        else if (o.command == "info")
+            rc = run_info(o);
+        else
+            rc = run_view(o);
         if (vk::Context::validation_messages() > 0) {
             std::fprintf(stderr, "drt: error: %d Vulkan validation message(s)\n",
                          vk::Context::validation_messages());

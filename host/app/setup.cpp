@@ -1,6 +1,7 @@
 // setup.cpp — options to scene and settings (app/setup.h).
 #include "app/setup.h"
 
+#include "error.h"
 #include "scene/gltf.h"
 
 #include <cstdio>
@@ -29,6 +30,14 @@ RenderSettings render_settings(const Options& o, const Scene& scene) {
     s.seed = o.seed;
     s.light_samples = o.light_samples;
     s.adaptive = AdaptiveSettings{o.adaptive_threshold, o.adaptive_depth};
+    if (o.sample_range) s.first_sample = o.sample_range->begin;
+    if (o.region) {
+        const Region& r = *o.region;
+        if (r.x1 > s.width || r.y1 > s.height)
+            throw Error("--region " + r.str() + " is not within the " + std::to_string(s.width) +
+                        " x " + std::to_string(s.height) + " frame (X1 <= width, Y1 <= height)");
+        s.region = r;
+    }
     return s;
 }
 

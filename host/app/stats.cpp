@@ -17,7 +17,14 @@ void write_stats(const std::string& path, const RenderStats& s) {
                         {"seconds_total", s.seconds_total},
                         {"primary_rays", s.primary_rays},
                         {"rays_total", s.rays_total},
-                        {"device", s.device}};
+                        {"device", s.device},
+                        {"seconds_load", s.seconds_load},
+                        {"seconds_device", s.seconds_device},
+                        {"seconds_bvh", s.seconds_bvh},
+                        {"seconds_pipelines", s.seconds_pipelines},
+                        {"seconds_passes", s.seconds_passes},
+                        {"seconds_write", s.seconds_write}};
+    if (s.pieces) j["pieces"] = *s.pieces;
     std::ofstream f(path);
     if (!f) throw Error("cannot write " + path);
     f << j.dump(2) << "\n";

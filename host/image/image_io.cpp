@@ -18,12 +18,11 @@
 
 namespace drt {
 
-// A sibling temporary path: same directory, so the final rename is atomic.
-static std::string temporary_path(const std::string& path) {
+std::string temporary_path(const std::string& path) {
     return path + ".tmp" + std::to_string(::getpid());
 }
 
-static void commit(const std::string& tmp, const std::string& path) {
+void commit_temporary(const std::string& tmp, const std::string& path) {
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) {
@@ -53,7 +52,7 @@ void write_exr(const std::string& path, const Image& image) {
         std::filesystem::remove(tmp, ec);
         throw Error("cannot write " + path + ": " + e.what());
     }
-    commit(tmp, path);
+    commit_temporary(tmp, path);
 }
 
 Image read_exr(const std::string& path) {
@@ -106,7 +105,7 @@ void write_png_rgba8(const std::string& path, uint32_t width, uint32_t height,
         std::filesystem::remove(tmp, ec);
         throw Error("cannot write " + path);
     }
-    commit(tmp, path);
+    commit_temporary(tmp, path);
 }
 
 void write_png(const std::string& path, const Image& image, float exposure) {

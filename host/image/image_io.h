@@ -17,6 +17,12 @@ struct Image {
 };
 
 void write_exr(const std::string& path, const Image& image);
+
+// A sibling temporary name for `path` (same directory, so the final rename is atomic), and
+// the rename onto `path`, which removes the temporary when it fails. Every writer of drt's
+// files writes the temporary, removes it on any failure, then commits.
+std::string temporary_path(const std::string& path);
+void commit_temporary(const std::string& tmp, const std::string& path);
 Image read_exr(const std::string& path);
 
 // Linear radiance to 8-bit sRGB: x * 2^exposure, clamped to [0, 1], sRGB OETF, rounded.

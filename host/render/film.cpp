@@ -7,6 +7,10 @@
 
 namespace drt {
 
+std::string SampleRange::str() const {
+    return std::to_string(begin) + ":" + std::to_string(end);
+}
+
 std::string Region::str() const {
     return std::to_string(x0) + "," + std::to_string(y0) + "," + std::to_string(x1) + "," +
            std::to_string(y1);

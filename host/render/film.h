@@ -20,6 +20,14 @@ struct FilmPixel {
 };
 static_assert(sizeof(FilmPixel) == 16 * gpu::ACCUM_UVEC4S_PER_PIXEL);
 
+// Samples [begin, end) of every pixel.
+struct SampleRange {
+    uint32_t begin = 0, end = 0;
+    uint32_t size() const { return end - begin; }
+    bool operator==(const SampleRange&) const = default;
+    std::string str() const; // "A:B", the --sample-range syntax
+};
+
 // Pixels [x0, x1) x [y0, y1) of the frame; all zero stands for the whole frame.
 struct Region {
     uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
