@@ -2,7 +2,8 @@
 // frame, the data window the region; channels sum.R0..3, sum.G0..3, sum.B0..3 (UINT, word 0
 // the least significant of the 128-bit sum in units of 2^-64) and count (UINT) are the film's
 // words as the device left them; R, G, B, A (FLOAT) the mean, for viewers only (the reader
-// never trusts it); drt.* string attributes the rest. Reading checks everything before use.
+// never trusts it); drt.* string attributes the rest, drt.film_hash a checksum of the words.
+// Reading checks everything before use.
 #include "image/partial.h"
 
 #include "app/options.h"
@@ -148,6 +149,21 @@ class MemoryStream : public Imf::IStream {
     size_t pos_ = 0;
 };
 
+// FNV-1a (64-bit) over the film's 32-bit words in order, a word at a time: EXR has no
+// checksum, and a partial crosses machines, so damage to the words is caught on reading.
+std::string film_hash(const std::vector<FilmPixel>& film) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (const FilmPixel& p : film) {
+        for (int c = 0; c < 3; ++c)
+            for (int w = 0; w < 4; ++w)
+                h = (h ^ p.sum[c][w]) * 0x100000001b3ull;
+        h = (h ^ p.count.x) * 0x100000001b3ull;
+    }
+    char s[17];
+    std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
+    return s;
+}
+
 void insert_film_slices(Imf::FrameBuffer& fb, std::vector<FilmPixel>& film,
                         const Imath::Box2i& window) {
     const size_t px = sizeof(FilmPixel);
@@ -228,6 +244,8 @@ Partial read_stream(Imf::IStream& stream, uint64_t bytes, const std::string& nam
         a.fail("has drt.seconds_render " + shown(seconds) + ", not a duration");
     i.primary_rays = a.count("primary_rays");
     i.rays_total = a.count("rays_total");
+    const std::string hash = a.text("film_hash");
+    if (!is_hex16(hash)) a.fail("has drt.film_hash " + shown(hash) + ", not 16 hex digits");
 
     // The windows say the same as the attributes: the frame, and the region within it.
     const Imath::Box2i display = h.displayWindow(), data = h.dataWindow();
@@ -269,6 +287,8 @@ Partial read_stream(Imf::IStream& stream, uint64_t bytes, const std::string& nam
     insert_film_slices(fb, p.film, data);
     file.setFrameBuffer(fb);
     file.readPixels(data.min.y, data.max.y);
+    if (film_hash(p.film) != hash)
+        a.fail("has pixels that do not match its drt.film_hash (damaged on the way?)");
 
     for (const FilmPixel& px : p.film)
         if (px.count.x > i.range.size())
@@ -322,6 +342,7 @@ void write_partial(const std::string& path, const Partial& p) {
         put("seconds_render", seconds);
         put("primary_rays", std::to_string(i.primary_rays));
         put("rays_total", std::to_string(i.rays_total));
+        put("film_hash", film_hash(p.film));
         for (const char* c : WORD_CHANNELS)
             header.channels().insert(c, Imf::Channel(Imf::UINT));
         header.channels().insert(COUNT_CHANNEL, Imf::Channel(Imf::UINT));
