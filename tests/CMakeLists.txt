@@ -27,3 +27,15 @@ target_link_libraries(drt_tests PRIVATE drt_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(drt_tests
   PROPERTIES ENVIRONMENT "DRT_VALIDATION=1"
   DISCOVERY_TIMEOUT 60)
+
+# tools/farm on a real one-node Slurm cluster (tests/slurm/farm_on_slurm.sh: root and Debian's
+# slurm packages, else skipped with the reason, shown as "Skipped" in CTest's summary). It
+# runs alone: it times a kill, and it needs the cores.
+add_test(NAME Slurm.FarmFourPiecesOnOneNode
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/farm_on_slurm.sh $<TARGET_FILE:drt> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Slurm.FarmFourPiecesOnOneNode PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE LABELS slurm)
+# tools/farm's job scripts without Slurm: --dry-run, the scripts run by hand, its refusals.
+add_test(NAME Farm.DryRunScriptsRenderThePieces
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/farm_dry_run.sh $<TARGET_FILE:drt> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Farm.DryRunScriptsRenderThePieces PROPERTIES TIMEOUT 300 LABELS slurm)

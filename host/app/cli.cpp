@@ -57,6 +57,9 @@ static PartialInfo resume(const std::string& path, const PartialInfo& want, Rend
                      path.c_str(), p.info.version.c_str(), p.info.device.c_str(),
                      want.version.c_str(), want.device.c_str());
     renderer.load_film(p.film);
+    // Said once, so a log (a Slurm task's) shows that the piece continued a checkpoint.
+    std::fprintf(stderr, "drt: resuming %s: %u of %u samples per pixel done\n", path.c_str(),
+                 renderer.samples_done() - p.info.range.begin, p.info.range.size());
     return p.info;
 }
 
@@ -189,10 +192,12 @@ int run_render(const Options& o) {
 int run_info(const Options& o) {
     Scene scene = load_scene(o);
     FlatScene flat = flatten(scene);
-    const uint32_t features =
-        scene_features(flat, make_globals(scene, flat, render_settings(o, scene)));
+    const RenderSettings settings = render_settings(o, scene);
+    const uint32_t features = scene_features(flat, make_globals(scene, flat, settings));
     const Camera& c = scene.camera;
     std::printf("scene        %s\n", o.scene.c_str());
+    // The size drt render would use with these options (tools/farm cuts rows from it).
+    std::printf("image        %u x %u\n", settings.width, settings.height);
     std::printf("triangles    %zu\n", scene.triangles.size());
     std::printf("spheres      %zu\n", scene.spheres.size());
     std::printf("materials    %zu (including drt's default)\n", scene.materials.size());

@@ -274,7 +274,10 @@ void interrupt_and_resume(const std::string& args, const std::string& name, bool
     ASSERT_FALSE(c.film.empty());
     EXPECT_LT(c.film[0].count.x, c.info.range.size()) << "the render had finished";
 
-    render_ok(args + " --out " + out + " --checkpoint 0.2 --resume " + ckpt);
+    CliRun r = run_drt(args + " --out " + out + " --checkpoint 0.2 --resume " + ckpt);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.rfind("drt: resuming " + ckpt + ": ", 0), 0u) << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_FALSE(fs::exists(ckpt)) << "the finished render keeps its checkpoint";
     if (!partial) {
         expect_same_pixels(ref, out);
