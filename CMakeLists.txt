@@ -119,6 +119,7 @@ add_library(drt_core STATIC
   host/viewer/window.cpp
   host/vk/buffer.cpp
   host/vk/context.cpp
+  host/vk/device_select.cpp
   host/vk/pipeline.cpp
   host/vk/swapchain.cpp
   host/vk/timer.cpp)

@@ -1,7 +1,9 @@
-// context.cpp — instance, validation messenger, device choice and the compute queue.
+// context.cpp — instance, validation messenger, the devices' facts for the device choice
+// (device_select.cpp) and the compute queue.
 #include "vk/context.h"
 
 #include "error.h"
+#include "vk/device_select.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -23,9 +25,10 @@ void check(VkResult result, const char* what) {
     throw Error(std::string(what) + " failed: " + reason);
 }
 
-VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(
-    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
-    const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                   VkDebugUtilsMessageTypeFlagsEXT,
+                                                   const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                   void*) {
     if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
         messages_++;
         std::fprintf(stderr, "drt: validation: %s\n", data->pMessage);
@@ -38,11 +41,6 @@ static bool env_flag(const char* name) {
     return v && *v && std::strcmp(v, "0") != 0;
 }
 
-static std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
 static bool has_layer(const char* name) {
     uint32_t n = 0;
     vkEnumerateInstanceLayerProperties(&n, nullptr);
@@ -53,17 +51,6 @@ static bool has_layer(const char* name) {
     return false;
 }
 
-// Higher is better: discrete GPU, integrated, virtual, then CPU (lavapipe).
-static int device_rank(VkPhysicalDeviceType type) {
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
-    default: return 0;
-    }
-}
-
 Context::Context(const ContextOptions& options) {
     validation = options.validation || env_flag("DRT_VALIDATION");
     const char* layer = "VK_LAYER_KHRONOS_validation";
@@ -72,7 +59,8 @@ Context::Context(const ContextOptions& options) {
                     "(apt-get install vulkan-validationlayers)");
 
     std::vector<const char*> extensions;
-    for (auto& e : options.instance_extensions) extensions.push_back(e.c_str());
+    for (auto& e : options.instance_extensions)
+        extensions.push_back(e.c_str());
     if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
 
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
@@ -108,43 +96,74 @@ Context::Context(const ContextOptions& options) {
     vkEnumeratePhysicalDevices(instance, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);
     vkEnumeratePhysicalDevices(instance, &count, devices.data());
-    if (devices.empty()) throw Error("no Vulkan device found (apt-get install mesa-vulkan-drivers)");
+    if (devices.empty())
+        throw Error("no Vulkan device found (apt-get install mesa-vulkan-drivers)");
 
-    std::string want = options.device;
-    if (want.empty() && std::getenv("DRT_DEVICE")) want = std::getenv("DRT_DEVICE");
-    int best = -1;
-    std::string names;
-    for (auto d : devices) {
+    // The facts of every device and its queue family (device_select.h chooses).
+    std::vector<DeviceFacts> facts(devices.size());
+    std::vector<uint32_t> families(devices.size(), 0);
+    for (size_t i = 0; i < devices.size(); ++i) {
+        VkPhysicalDevice d = devices[i];
         VkPhysicalDeviceProperties p;
         vkGetPhysicalDeviceProperties(d, &p);
-        names += (names.empty() ? "" : ", ") + std::string(p.deviceName);
-        if (p.apiVersion < VK_API_VERSION_1_1) continue;
-        if (!want.empty() && lower(p.deviceName).find(lower(want)) == std::string::npos) continue;
+        DeviceFacts& f = facts[i];
+        f.name = p.deviceName;
+        f.type = p.deviceType;
         uint32_t nq = 0;
         vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, nullptr);
-        std::vector<VkQueueFamilyProperties> families(nq);
-        vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, families.data());
-        for (uint32_t q = 0; q < nq; ++q) {
-            if (!(families[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+        std::vector<VkQueueFamilyProperties> queues(nq);
+        vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, queues.data());
+        for (uint32_t q = 0; q < nq && !f.usable; ++q) {
+            if (!(queues[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
             VkBool32 present = VK_TRUE;
             if (surface) vkGetPhysicalDeviceSurfaceSupportKHR(d, q, surface, &present);
             if (!present) continue;
-            if (device_rank(p.deviceType) > best) {
-                best = device_rank(p.deviceType);
-                physical = d;
-                queue_family = q;
-                properties = p;
-                timestamp_period_ = families[q].timestampValidBits ? p.limits.timestampPeriod : 0.0;
-            }
-            break;
+            f.usable = p.apiVersion >= VK_API_VERSION_1_1;
+            families[i] = q;
         }
+        if (p.apiVersion < VK_API_VERSION_1_1) continue;
+        // The UUID (core 1.1) and, where the driver offers VK_EXT_pci_bus_info, the PCI address.
+        uint32_t ne = 0;
+        vkEnumerateDeviceExtensionProperties(d, nullptr, &ne, nullptr);
+        std::vector<VkExtensionProperties> ext(ne);
+        vkEnumerateDeviceExtensionProperties(d, nullptr, &ne, ext.data());
+        const bool has_pci = std::any_of(ext.begin(), ext.end(), [](const auto& e) {
+            return std::strcmp(e.extensionName, VK_EXT_PCI_BUS_INFO_EXTENSION_NAME) == 0;
+        });
+        VkPhysicalDevicePCIBusInfoPropertiesEXT pci{
+            VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PCI_BUS_INFO_PROPERTIES_EXT};
+        VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
+        if (has_pci) id.pNext = &pci;
+        VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        p2.pNext = &id;
+        vkGetPhysicalDeviceProperties2(d, &p2);
+        std::copy(std::begin(id.deviceUUID), std::end(id.deviceUUID), f.uuid.begin());
+        if (has_pci) f.pci = {pci.pciDomain, pci.pciBus, pci.pciDevice, pci.pciFunction};
     }
-    if (physical == VK_NULL_HANDLE) {
-        if (!want.empty())
-            throw Error("no Vulkan device matches '" + want + "' (devices: " + names + ")");
+    std::string want = options.device;
+    if (want.empty() && std::getenv("DRT_DEVICE")) want = std::getenv("DRT_DEVICE");
+    const DeviceChoice choice =
+        choose_device(facts, want, gpu_binding([](const char* v) { return std::getenv(v); }));
+    if (!choice.warning.empty()) std::fprintf(stderr, "drt: warning: %s\n", choice.warning.c_str());
+    if (choice.index < 0) {
+        if (!choice.error.empty()) throw Error(choice.error);
+        std::string names;
+        for (const auto& f : facts)
+            names += (names.empty() ? "" : ", ") + f.name;
         throw Error(std::string("no Vulkan 1.1 device with a compute queue") +
                     (surface ? " that can present to the window" : "") + " (devices: " + names +
                     ")");
+    }
+    physical = devices[size_t(choice.index)];
+    queue_family = families[size_t(choice.index)];
+    vkGetPhysicalDeviceProperties(physical, &properties);
+    {
+        uint32_t nq = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(physical, &nq, nullptr);
+        std::vector<VkQueueFamilyProperties> queues(nq);
+        vkGetPhysicalDeviceQueueFamilyProperties(physical, &nq, queues.data());
+        timestamp_period_ =
+            queues[queue_family].timestampValidBits ? properties.limits.timestampPeriod : 0.0;
     }
     vkGetPhysicalDeviceMemoryProperties(physical, &memory);
 
@@ -154,7 +173,8 @@ Context::Context(const ContextOptions& options) {
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
     std::vector<const char*> dev_ext;
-    for (auto& e : options.device_extensions) dev_ext.push_back(e.c_str());
+    for (auto& e : options.device_extensions)
+        dev_ext.push_back(e.c_str());
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
