@@ -5,8 +5,10 @@
 // presents the accumulation (display.h) on the Renderer's own device.
 #include "viewer/viewer.h"
 
+#include "app/identity.h"
 #include "app/setup.h"
 #include "image/image_io.h"
+#include "image/partial.h"
 #include "render/features.h"
 #include "render/renderer.h"
 #include "viewer/controls.h"
@@ -67,6 +69,7 @@ class Viewer {
     void focus_at_cursor();
     void set_sampler(uint32_t sampler);
     void save();
+    void save_partial(const std::string& path);
     void print_help() const;
 
     // Rendering.
@@ -288,10 +291,37 @@ void Viewer::save() {
         write_png(png, image, exposure_);
         std::printf("drt view: saved %s and %s (%.1f spp)\n", exr.c_str(), png.c_str(),
                     accumulation_.spp());
+        save_partial(checkpoint_path(exr));
     } catch (const Error& e) {
         std::printf("drt view: not saved: %s\n", e.what());
     }
     std::fflush(stdout);
+}
+
+// The accumulation as a partial of the render this view is (README "Rendering on a
+// cluster"): its header has the view's settings and camera pose, so drt render --resume
+// continues it to --spp, and drt merge takes it, where they are the command line's (the camera
+// not moved). Pixels may hold different counts (the bands of a frame); a resume evens them.
+void Viewer::save_partial(const std::string& path) {
+    Renderer& r = accumulation_.renderer();
+    const RenderSettings now = settings(r.globals().width, r.globals().height);
+    std::vector<FilmPixel> film = r.film();
+    uint32_t most = 0;
+    for (const FilmPixel& p : film) most = std::max(most, p.count.x);
+    if (most > now.spp) {
+        std::printf("drt view: no partial saved: the view holds more than its %u samples per "
+                    "pixel (a partial is a piece of one --spp render)\n",
+                    now.spp);
+        return;
+    }
+    Partial p{identify_render(o_.scene, scene_hash(o_.scene), o_.camera, now, r.globals(),
+                              now.spp, device_description(ctx_)),
+              std::move(film)};
+    p.info.seconds_render = r.device_seconds();
+    p.info.primary_rays = r.primary_rays();
+    p.info.rays_total = r.total_rays();
+    write_partial(path, p);
+    std::printf("drt view: saved %s (drt render --resume continues it)\n", path.c_str());
 }
 
 // ---- Rendering ----------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
@@ -402,6 +403,41 @@ TEST(Viewer, InteractiveSession) {
     s.keys("Escape");
     EXPECT_EQ(s.wait_exit(), 0) << s.err();
     EXPECT_EQ(s.err().find("validation"), std::string::npos) << s.err();
+}
+
+} // namespace
+} // namespace drt::test
+
+namespace drt::test {
+namespace {
+
+// Ctrl+S also saves the accumulation as a partial of the command line's render (README
+// "Rendering on a cluster"): drt render --resume takes it (same scene, settings and camera
+// pose), and since the viewer's film is exact, the render it finishes equals drt render's
+// bit for bit.
+TEST(Viewer, SaveWritesAPartialThatRenderResumes) {
+    REQUIRE_XVFB(x);
+    const std::string exr = scratch("saved.exr"), partial = scratch("saved.partial.exr");
+    fs::remove(partial);
+    Session s(x, view_args + " --out " + exr);
+    ASSERT_FALSE(s.window().empty()) << "no drt window appeared\n" << s.err();
+    s.wait_done(0);
+    s.keys("ctrl+s");
+    for (auto t0 = Clock::now(); Clock::now() - t0 < STEP_TIMEOUT;) {
+        if (s.out().find("saved " + partial) != std::string::npos) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_TRUE(fs::exists(partial)) << s.out() << s.err();
+    const std::string render = std::string(DRT_BINARY) + " render " + scene +
+                               " --width 96 --height 72 --spp 8 --seed 3 --out ";
+    Shell fresh = shell(render + scratch("fresh.exr"));
+    ASSERT_EQ(fresh.code, 0) << fresh.err;
+    Shell resumed = shell(render + scratch("resumed.exr") + " --resume " + partial);
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("drt: resuming " + partial), std::string::npos) << resumed.err;
+    Image a = read_exr(scratch("fresh.exr")), b = read_exr(scratch("resumed.exr"));
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
 }
 
 } // namespace
