@@ -13,7 +13,8 @@ namespace drt {
 Scene load_scene(const Options& options);
 
 // The render the options ask for: image size (from the camera's aspect ratio where not
-// given), spp, sampler, bounces, seed, light samples and the adaptive sampler's knobs.
+// given), spp, sampler, bounces, seed, light samples, the adaptive sampler's knobs, and the
+// piece (--sample-range's first sample, --region, checked against the frame).
 RenderSettings render_settings(const Options& options, const Scene& scene);
 
 } // namespace drt
