@@ -307,15 +307,16 @@ void Viewer::save_partial(const std::string& path) {
     const RenderSettings now = settings(r.globals().width, r.globals().height);
     std::vector<FilmPixel> film = r.film();
     uint32_t most = 0;
-    for (const FilmPixel& p : film) most = std::max(most, p.count.x);
+    for (const FilmPixel& p : film)
+        most = std::max(most, p.count.x);
     if (most > now.spp) {
         std::printf("drt view: no partial saved: the view holds more than its %u samples per "
                     "pixel (a partial is a piece of one --spp render)\n",
                     now.spp);
         return;
     }
-    Partial p{identify_render(o_.scene, scene_hash(o_.scene), o_.camera, now, r.globals(),
-                              now.spp, device_description(ctx_)),
+    Partial p{identify_render(o_.scene, scene_hash(o_.scene), o_.camera, now, r.globals(), now.spp,
+                              device_description(ctx_)),
               std::move(film)};
     p.info.seconds_render = r.device_seconds();
     p.info.primary_rays = r.primary_rays();

@@ -96,10 +96,11 @@ INSTANTIATE_TEST_SUITE_P(Samplers, MergeRanges,
                          ::testing::Values(Split{"random", 7}, Split{"regular", 9},
                                            Split{"jittered", 8}, Split{"sobol", 8}),
                          split_name);
+// The adaptive sampler's regions: word for word in process (test_pieces.cpp), and through
+// build/drt in tools/farm's scripts (Farm.DryRunScriptsRenderThePieces).
 INSTANTIATE_TEST_SUITE_P(Samplers, MergeRegions,
                          ::testing::Values(Split{"random", 7}, Split{"regular", 9},
-                                           Split{"jittered", 8}, Split{"sobol", 8},
-                                           Split{"adaptive", 2}),
+                                           Split{"jittered", 8}, Split{"sobol", 8}),
                          split_name);
 
 TEST(MergeCli, RangesOfRegionsMixAndThePartialHoldsTheExactWords) {
