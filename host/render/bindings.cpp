@@ -47,7 +47,7 @@ static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const cha
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
-                                     const gpu::SceneGlobals& globals) {
+                                     const gpu::SceneGlobals& globals, uint64_t film_pixels) {
     std::vector<vk::Buffer> b(gpu::BINDING_COUNT);
     b[gpu::BINDING_GLOBALS] =
         vk::Buffer(ctx, sizeof(globals), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "globals");
@@ -62,7 +62,7 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
-    uint64_t pixels = uint64_t(globals.width) * globals.height;
+    uint64_t pixels = film_pixels > 0 ? film_pixels : uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
     b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),
