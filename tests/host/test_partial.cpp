@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include "temp_dir.h"
+
 #include <gtest/gtest.h>
 #include <random>
 #include <sstream>
@@ -27,11 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string temp(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("drt_partial_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
+std::string temp(const std::string& name) { return temp_path("partial", name); }
 
 std::string bytes_of(const std::string& path) {
     std::ifstream f(path, std::ios::binary);

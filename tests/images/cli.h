@@ -1,7 +1,9 @@
 // cli.h — running build/drt as a user does, for the CLI tests of pieces, merge and
-// checkpoints: a scratch directory per test process, the exit code and stderr of a run, and
+// checkpoints (and tests/images/test_cli.cpp): a scratch directory per test process, the exit code and stderr of a run, and
 // the "refused in one line, nothing left behind" check of docs/conventions.md.
 #pragma once
+
+#include "temp_dir.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,12 +21,8 @@ struct CliRun {
     std::string out, err;
 };
 
-inline std::string cli_scratch(const std::string& name) {
-    namespace fs = std::filesystem;
-    fs::path dir = fs::temp_directory_path() / ("drt_pieces_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
+// Inside the test process's one temporary directory, removed when it ends (tests/temp_dir.h).
+inline std::string cli_scratch(const std::string& name) { return temp_path("cli", name); }
 
 inline std::string slurp(const std::string& path) {
     std::ifstream f(path, std::ios::binary);

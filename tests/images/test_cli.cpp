@@ -2,7 +2,7 @@
 // 0, an EXR of the right size); every invalid one, bad option and missing file is refused with
 // exit code != 0, exactly one line on stderr, and no EXR left under the requested name.
 #include "image/image_io.h"
-#include "temp_dir.h"
+#include "images/cli.h"
 
 #include <cmath>
 #include <cstdio>
@@ -18,50 +18,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int code;
-    std::string err;
-};
-
-// Inside the process's temporary directory, removed when the tests end (tests/temp_dir.h).
-std::string scratch(const std::string& name) {
-    return temp_path("cli", name);
-}
-
-CliRun drt(const std::string& args) {
-    std::string err = scratch("stderr.txt");
-    std::string cmd = std::string(DRT_BINARY) + " " + args + " 2>" + err + " >/dev/null";
-    int status = std::system(cmd.c_str());
-    std::ifstream f(err);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, ss.str()};
-}
-
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
-
-void expect_refused(const std::string& args, const std::string& out) {
-    fs::remove(out);
-    CliRun r = drt(args);
-    EXPECT_NE(r.code, 0) << args;
-    EXPECT_NE(r.code, 128) << "crashed: " << args;
-    EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
-    EXPECT_EQ(r.err.rfind("drt: error: ", 0), 0u) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << "partial output left by " << args;
-}
-
 const std::string data = std::string(DRT_TEST_DATA) + "/gltf/";
 
 class ValidSample : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ValidSample, Renders) {
-    std::string out = scratch(fs::path(GetParam()).stem().string() + ".exr");
+    std::string out = cli_scratch(fs::path(GetParam()).stem().string() + ".exr");
     fs::remove(out);
-    CliRun r = drt("render " + data + "valid/" + GetParam() +
+    CliRun r = run_drt("render " + data + "valid/" + GetParam() +
                 " --validate --spp 2 --width 24 --height 16 --out " + out);
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
@@ -89,10 +53,10 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
-    std::string out = scratch("textured.exr");
-    CliRun r = drt("render " + data + "valid/BoxTextured.gltf --spp 1 --width 8 --out " + out);
+    std::string out = cli_scratch("textured.exr");
+    CliRun r = run_drt("render " + data + "valid/BoxTextured.gltf --spp 1 --width 8 --out " + out);
     EXPECT_EQ(r.code, 0);
-    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("drt: warning:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("textur"), std::string::npos) << r.err;
 }
@@ -100,8 +64,8 @@ TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
 class InvalidSample : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(InvalidSample, IsRefusedCleanly) {
-    std::string out = scratch("invalid.exr");
-    expect_refused("render " + data + "invalid/" + GetParam() + " --spp 1 --width 8 --out " + out,
+    std::string out = cli_scratch("invalid.exr");
+    expect_refusal("render " + data + "invalid/" + GetParam() + " --spp 1 --width 8 --out " + out,
                    out);
 }
 
@@ -129,37 +93,37 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Cli, BadInputIsRefusedWithOneLine) {
-    std::string out = scratch("bad.exr");
+    std::string out = cli_scratch("bad.exr");
     std::string ok = data + "valid/Triangle.gltf";
     std::string tail = " --out " + out;
-    expect_refused("render /nonexistent/scene.gltf" + tail, out);
-    expect_refused("render " + std::string(DRT_TEST_DATA) + "/gltf/SOURCES.md" + tail, out);
-    expect_refused("render " + data + "drt/malformed.gltf" + tail, out);
-    expect_refused("render " + data + "drt/nan_position.gltf" + tail, out);
-    expect_refused("render " + data + "drt/index_out_of_range.gltf" + tail, out);
-    expect_refused("render " + ok + " --spp 0" + tail, out);
-    expect_refused("render " + ok + " --spp many" + tail, out);
-    expect_refused("render " + ok + " --spp -4" + tail, out);
-    expect_refused("render " + ok + " --spp 2000000" + tail, out);
-    expect_refused("render " + ok + " --width 0" + tail, out);
-    expect_refused("render " + ok + " --height 99999" + tail, out);
-    expect_refused("render " + ok + " --sampler fancy" + tail, out);
+    expect_refusal("render /nonexistent/scene.gltf" + tail, out);
+    expect_refusal("render " + std::string(DRT_TEST_DATA) + "/gltf/SOURCES.md" + tail, out);
+    expect_refusal("render " + data + "drt/malformed.gltf" + tail, out);
+    expect_refusal("render " + data + "drt/nan_position.gltf" + tail, out);
+    expect_refusal("render " + data + "drt/index_out_of_range.gltf" + tail, out);
+    expect_refusal("render " + ok + " --spp 0" + tail, out);
+    expect_refusal("render " + ok + " --spp many" + tail, out);
+    expect_refusal("render " + ok + " --spp -4" + tail, out);
+    expect_refusal("render " + ok + " --spp 2000000" + tail, out);
+    expect_refusal("render " + ok + " --width 0" + tail, out);
+    expect_refusal("render " + ok + " --height 99999" + tail, out);
+    expect_refusal("render " + ok + " --sampler fancy" + tail, out);
     // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold.
-    expect_refused("render " + ok + " --width 16384 --height 16384" + tail, out);
-    expect_refused("render " + ok + " --sampler regular --spp 8" + tail, out);
-    expect_refused("render " + ok + " --max-bounces 100000" + tail, out);
-    expect_refused("render " + ok + " --camera nosuchcamera" + tail, out);
-    expect_refused("render " + ok + " --device nosuchdevice" + tail, out);
-    expect_refused("render " + ok + " --frobnicate" + tail, out);
-    expect_refused("render " + ok, out); // no --out
-    expect_refused("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");
-    expect_refused("paint " + ok + tail, out);
-    expect_refused("", out);
+    expect_refusal("render " + ok + " --width 16384 --height 16384" + tail, out);
+    expect_refusal("render " + ok + " --sampler regular --spp 8" + tail, out);
+    expect_refusal("render " + ok + " --max-bounces 100000" + tail, out);
+    expect_refusal("render " + ok + " --camera nosuchcamera" + tail, out);
+    expect_refusal("render " + ok + " --device nosuchdevice" + tail, out);
+    expect_refusal("render " + ok + " --frobnicate" + tail, out);
+    expect_refusal("render " + ok, out); // no --out
+    expect_refusal("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");
+    expect_refusal("paint " + ok + tail, out);
+    expect_refusal("", out);
 }
 
 TEST(Cli, StatsJsonHasTheContractFields) {
-    std::string out = scratch("stats.exr"), stats = scratch("stats.json");
-    CliRun r = drt("render " + data + "valid/Box.gltf --spp 4 --width 16 --height 8 --out " + out +
+    std::string out = cli_scratch("stats.exr"), stats = cli_scratch("stats.json");
+    CliRun r = run_drt("render " + data + "valid/Box.gltf --spp 4 --width 16 --height 8 --out " + out +
                 " --stats " + stats);
     ASSERT_EQ(r.code, 0) << r.err;
     std::ifstream f(stats);
@@ -173,7 +137,7 @@ TEST(Cli, StatsJsonHasTheContractFields) {
 }
 
 TEST(Cli, InfoDescribesTheScene) {
-    CliRun r = drt("info " + data + "valid/Box.gltf");
+    CliRun r = run_drt("info " + data + "valid/Box.gltf");
     EXPECT_EQ(r.code, 0) << r.err;
 }
 

@@ -289,15 +289,18 @@ void interrupt_and_resume(const std::string& args, const std::string& name, bool
     EXPECT_EQ(std::memcmp(a.film.data(), b.film.data(), a.film.size() * sizeof(FilmPixel)), 0);
 }
 
+// The renders are several passes long (passes grow towards 1 s, doubling at most), so the
+// SIGTERM sent once the first checkpoint appears lands before the last pass has begun, even
+// on a loaded machine.
 TEST(Checkpoint, SigtermKeepsARenderThatResumesToTheSameBits) {
-    interrupt_and_resume("render " + scene + " --width 64 --height 48 --spp 64 --max-bounces 3",
+    interrupt_and_resume("render " + scene + " --width 64 --height 48 --spp 256 --max-bounces 3",
                          "ckpt_full", false);
 }
 
 TEST(Checkpoint, SigtermKeepsAPieceThatResumesToTheSameWords) {
     interrupt_and_resume("render " + scene +
-                             " --width 64 --height 48 --spp 80 --max-bounces 3 --sampler sobol "
-                             "--sample-range 5:80 --region 7,3,60,45",
+                             " --width 64 --height 48 --spp 320 --max-bounces 3 --sampler sobol "
+                             "--sample-range 5:320 --region 7,3,60,45",
                          "ckpt_piece", true);
 }
 
