@@ -2,7 +2,9 @@
 #include "app/stats.h"
 
 #include "error.h"
+#include "image/image_io.h"
 
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -25,10 +27,17 @@ void write_stats(const std::string& path, const RenderStats& s) {
                         {"seconds_passes", s.seconds_passes},
                         {"seconds_write", s.seconds_write}};
     if (s.pieces) j["pieces"] = *s.pieces;
-    std::ofstream f(path);
-    if (!f) throw Error("cannot write " + path);
-    f << j.dump(2) << "\n";
-    if (!f) throw Error("cannot write " + path);
+    // Like every file drt writes: a temporary name, then the rename (never a half-written file).
+    const std::string tmp = temporary_path(path);
+    {
+        std::ofstream f(tmp);
+        if (f) f << j.dump(2) << "\n";
+        if (!f) {
+            std::remove(tmp.c_str());
+            throw Error("cannot write " + path);
+        }
+    }
+    commit_temporary(tmp, path);
 }
 
 } // namespace drt
