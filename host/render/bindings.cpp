@@ -6,6 +6,8 @@
 // accumulation and the counters are storage buffers.
 #include "render/bindings.h"
 
+#include <cstdio>
+
 namespace drt {
 
 std::vector<VkDescriptorType> render_bindings() {
@@ -19,8 +21,18 @@ std::vector<VkDescriptorType> render_bindings() {
     return b;
 }
 
+bool driver_has_loop_limit(VkPhysicalDeviceType type, VkDriverId driver,
+                           const std::string& driver_info) {
+    if (type != VK_PHYSICAL_DEVICE_TYPE_CPU) return false;
+    if (driver != VK_DRIVER_ID_MESA_LLVMPIPE) return true; // an unknown CPU driver: be safe
+    // driverInfo is "Mesa MAJOR.MINOR.PATCH[-suffix]" on lavapipe.
+    int major = 0;
+    if (std::sscanf(driver_info.c_str(), "Mesa %d", &major) != 1) return true;
+    return major < 25;
+}
+
 bool has_loop_limit(const vk::Context& ctx) {
-    return ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    return driver_has_loop_limit(ctx.properties.deviceType, ctx.driver_id, ctx.driver_info);
 }
 
 std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,

@@ -7,6 +7,7 @@
 #include "render/flatten.h"
 #include "vk/buffer.h"
 
+#include <string>
 #include <vector>
 
 namespace drt {
@@ -17,6 +18,11 @@ std::vector<VkDescriptorType> render_bindings();
 // Whether the device is a lavapipe whose loops stop after a fixed count per invocation, so the
 // kernels must check it (shaders/bindings.glsl, "lavapipe's loop limit").
 bool has_loop_limit(const vk::Context& ctx);
+// The rule, on what the device reports: a CPU device has the limit, except llvmpipe from Mesa
+// 25 on, whose gallivm no longer counts loop iterations (LP_MAX_TGSI_LOOP_ITERATIONS is gone;
+// seen on Debian's bookworm-backports 25.0.7). A GPU has none.
+bool driver_has_loop_limit(VkPhysicalDeviceType type, VkDriverId driver,
+                           const std::string& driver_info);
 
 // The specialization constants of the render kernels, by layout.h's SPEC_* ids, for a scene of
 // `tracks` motion tracks.

@@ -166,6 +166,25 @@ Context::Context(const ContextOptions& options) {
             queues[queue_family].timestampValidBits ? properties.limits.timestampPeriod : 0.0;
     }
     vkGetPhysicalDeviceMemoryProperties(physical, &memory);
+    {
+        uint32_t n = 0;
+        vkEnumerateDeviceExtensionProperties(physical, nullptr, &n, nullptr);
+        std::vector<VkExtensionProperties> ext(n);
+        vkEnumerateDeviceExtensionProperties(physical, nullptr, &n, ext.data());
+        const bool has_driver = properties.apiVersion >= VK_API_VERSION_1_2 ||
+                                std::any_of(ext.begin(), ext.end(), [](const auto& e) {
+                                    return std::strcmp(e.extensionName,
+                                                       VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME) == 0;
+                                });
+        if (has_driver) {
+            VkPhysicalDeviceDriverProperties dp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+            VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+            p2.pNext = &dp;
+            vkGetPhysicalDeviceProperties2(physical, &p2);
+            driver_id = dp.driverID;
+            driver_info = dp.driverInfo;
+        }
+    }
 
     float priority = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

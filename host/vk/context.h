@@ -42,6 +42,10 @@ public:
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory{};
+    // VkPhysicalDeviceDriverProperties (Vulkan 1.2, VK_KHR_driver_properties before): which
+    // driver, and its own version string ("Mesa 22.3.6"); 0 and empty where not reported.
+    VkDriverId driver_id = VkDriverId(0);
+    std::string driver_info;
     bool validation = false;
     // From ContextOptions::make_surface, else null. The viewer may replace a lost one (it
     // destroys the old surface first); the context destroys whatever is here at the end.

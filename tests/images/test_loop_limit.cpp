@@ -85,5 +85,41 @@ TEST(LoopLimit, SamplesThatAloneReachTheLimitAreKeptAndCounted) {
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 
+TEST(LoopLimit, WhereNoneIsAssumedALongPassLosesNothing) {
+    if (has_loop_limit(context())) GTEST_SKIP() << "this device has the loop limit";
+    // The other side of the rule (driver_has_loop_limit): on a device where the kernels compile
+    // the probe out (a GPU, lavapipe from Mesa 25 on) the same 4096-sample pass must still put
+    // every sample in, in one round, and equal 64 passes of 64 bit for bit. Were the rule
+    // wrong for this driver, the counts would fall short.
+    Scene s = lit_floor();
+    FlatScene flat = flatten(s);
+    RenderSettings rs = small(4096, gpu::SAMPLER_JITTERED);
+    std::unique_ptr<Renderer> one = make_renderer(context(), s, flat, rs);
+    const uint32_t all_rows[] = {0};
+    one->render_bands(0, 4096, all_rows, gpu::WORKGROUP_SIZE_Y);
+    EXPECT_EQ(one->repeated_rounds(), 0u);
+    for (float n : counts(*one)) ASSERT_EQ(n, 4096.0f);
+    std::unique_ptr<Renderer> many = make_renderer(context(), s, flat, rs);
+    for (uint32_t k = 0; k < 64; ++k) many->render_bands(64 * k, 64, all_rows, 8);
+    EXPECT_TRUE(one->image() == many->image()) << "one pass and 64 differ";
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+}
+
+TEST(LoopLimitRule, FollowsTheDriver) {
+    // Mesa 22.3.6 (Debian 12) has the limit; 25.0.7 (bookworm-backports) does not; a GPU never;
+    // a CPU driver drt does not know, or a version it cannot read, is assumed to have it.
+    const auto cpu = VK_PHYSICAL_DEVICE_TYPE_CPU;
+    const auto lvp = VK_DRIVER_ID_MESA_LLVMPIPE;
+    EXPECT_TRUE(driver_has_loop_limit(cpu, lvp, "Mesa 22.3.6"));
+    EXPECT_TRUE(driver_has_loop_limit(cpu, lvp, "Mesa 24.2.8-1"));
+    EXPECT_FALSE(driver_has_loop_limit(cpu, lvp, "Mesa 25.0.7-2~bpo12+1"));
+    EXPECT_FALSE(driver_has_loop_limit(cpu, lvp, "Mesa 26.1.0"));
+    EXPECT_TRUE(driver_has_loop_limit(cpu, lvp, "llvmpipe"));
+    EXPECT_TRUE(driver_has_loop_limit(cpu, lvp, ""));
+    EXPECT_TRUE(driver_has_loop_limit(cpu, VkDriverId(0), "Mesa 25.0.7"));
+    EXPECT_FALSE(driver_has_loop_limit(VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU,
+                                       VK_DRIVER_ID_NVIDIA_PROPRIETARY, "565.57.01"));
+}
+
 } // namespace
 } // namespace drt::test
