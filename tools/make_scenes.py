@@ -168,10 +168,11 @@ def bench_scene(path, grid, levels):
 if __name__ == "__main__":
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     if len(sys.argv) > 2 and sys.argv[1] == "--bench":
-        # Benchmark scenes are generated, not committed: 128k and 1.0M triangles.
+        # Benchmark scenes are generated, not committed: 128k, 1.0M and 9.9M triangles.
         os.makedirs(sys.argv[2], exist_ok=True)
         bench_scene(os.path.join(sys.argv[2], "bench_100k.gltf"), 5, 4)  # 25 x 5120 = 128k
         bench_scene(os.path.join(sys.argv[2], "bench_1m.gltf"), 7, 5)    # 49 x 20480 = 1.0M
+        bench_scene(os.path.join(sys.argv[2], "bench_10m.gltf"), 22, 5)  # 484 x 20480 = 9.9M
     else:
         default_scene(os.path.join(root, "scenes", "default.gltf"))
         effect_scenes(os.path.join(root, "scenes"))

@@ -251,7 +251,7 @@ std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
                     " keys (" + std::to_string(targets) + " moving nodes x " +
                     std::to_string(times.size()) + " sample times), over drt's limit of " +
                     std::to_string(limits::kMaxMotionKeys) + " (" +
-                    std::to_string(limits::kMaxBufferBytes >> 20) + " MiB of keys)");
+                    std::to_string(limits::kMaxMotionKeyBytes >> 20) + " MiB of keys)");
     std::vector<glm::mat4> world;
     auto pose = [&](float t) {
         pose_moving(rig, set, fixed, t, world);

@@ -182,7 +182,7 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
     for (size_t i = 0; i < m.materials.size(); ++i)
         scene.materials.push_back(convert_material(m, i, warnings));
     const Rig rig = build_rig(m, parent, unknown, scene, warnings);
-    const auto meshes = decode_meshes(m, unknown, order, warnings);
+    const auto meshes = decode_meshes(m, unknown, order, options.max_triangles, warnings);
     scene.background = read_background(m, scene_index);
 
     const int cam_node = choose_camera(m, order, options.camera, scene, warnings);

@@ -3,6 +3,7 @@
 // cannot load.
 #pragma once
 
+#include "scene/limits.h"
 #include "scene/scene.h"
 
 #include <span>
@@ -14,6 +15,9 @@ struct LoadOptions {
     // `--camera NAME`: matches a camera node's name first, then a camera's name; an unknown
     // name is an Error. Empty: the first node with a (perspective) camera in the scene.
     std::string camera;
+    // Triangles the scene may have after instancing (limits.h, kMaxSceneTriangles); the fuzz
+    // targets lower it to keep each input within their memory limit.
+    uint64_t max_triangles = limits::kMaxSceneTriangles;
 };
 
 // Material index i of the file becomes Scene::materials[i + 1]; [0] is drt's default.

@@ -157,7 +157,7 @@ struct LocalTriangle {
 // Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
 std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
                                                       const std::vector<size_t>& order,
-                                                      Warnings& warnings);
+                                                      uint64_t max_triangles, Warnings& warnings);
 void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
                    uint32_t motion, const std::string& where, Scene& scene);
 

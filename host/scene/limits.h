@@ -39,21 +39,24 @@ inline constexpr uint64_t kMaxJsonValues = 1ull << 24;
 // says "{}") and each value inside extras or extensions a tinygltf::Value (152 bytes).
 inline constexpr uint64_t kMaxModelBytes = 2ull << 30;
 
-// The renderer keeps every triangle's vertices in a texel buffer of gpu::Triangle records (its
-// shading normals in one of the same size, shaders/layout.h), and 128 MiB is the smallest
-// maxStorageBufferRange a Vulkan device may report, so a scene must fit that as well as 2^26
-// triangles (the BVH's primitive references, shaders/layout.h).
+// Triangles: at most 2^26, the BVH's primitive references (shaders/layout.h), and what host
+// memory allows: loading, flattening and the BVH build peak at about 310 bytes a triangle
+// (3.0 GiB for tools/bench's 9.9M-triangle scene), so 2^25 (33.5 million) need some 10 GiB. Whether the device can hold the scene's texel buffers is checked against its
+// own limits (maxTexelBufferElements, memory) when they are made (vk/buffer.cpp): lavapipe
+// takes 2^27 texels a buffer, 44 million 48-byte triangles. Before, drt sized the scene by the
+// smallest maxStorageBufferRange Vulkan allows (128 MiB, 2.8 million triangles), although
+// the scene lives in texel buffers.
 inline constexpr uint64_t kMaxTriangles = 1ull << 26;
-inline constexpr uint64_t kMaxBufferBytes = 128ull << 20;
+inline constexpr uint64_t kMaxSceneTriangles = 1ull << 25;
 inline constexpr uint64_t kGpuTriangleBytes = sizeof(gpu::Triangle);
 inline constexpr uint64_t kGpuSphereBytes = sizeof(gpu::Sphere);
-inline constexpr uint64_t kMaxSceneTriangles =
-    std::min(kMaxTriangles, kMaxBufferBytes / kGpuTriangleBytes);
-inline constexpr uint64_t kMaxSceneSpheres = kMaxBufferBytes / kGpuSphereBytes;
+// Spheres are small records and need no more than triangles do.
+inline constexpr uint64_t kMaxSceneSpheres = 1ull << 24;
 
 // An accessor without a bufferView is all zeros: its count is backed by no bytes in the file, so
-// it is bounded by what a scene could use, 3 vertices of 16 bytes (VEC4 FLOAT) per triangle.
-inline constexpr uint64_t kMaxUnbackedAccessorBytes = 3 * kMaxSceneTriangles * 16;
+// it is bounded on its own, by 128 MiB (2.8 million triangles of 3 VEC4 FLOAT vertices): zeros
+// make no useful geometry, only a degenerate BVH.
+inline constexpr uint64_t kMaxUnbackedAccessorBytes = 128ull << 20;
 
 // Accessor data the meshes use, decoded to floats (or 32-bit indices) once per accessor however
 // many primitives share it: 1 GiB is five times what the triangle limit can draw (2.8 million
@@ -66,8 +69,9 @@ inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
 inline constexpr uint64_t kMaxAnimationKeys = 1ull << 22;
 
 // Motion blur: each moving node's track holds a key (a gpu::MotionKey) per sample time, all in
-// one texel buffer, so tracks x times must fit the same 128 MiB.
-inline constexpr uint64_t kMaxMotionKeys = kMaxBufferBytes / sizeof(gpu::MotionKey);
+// one texel buffer: 128 MiB of keys bounds what a file can make the loader build from a few keys.
+inline constexpr uint64_t kMaxMotionKeyBytes = 128ull << 20;
+inline constexpr uint64_t kMaxMotionKeys = kMaxMotionKeyBytes / sizeof(gpu::MotionKey);
 // Sample times added where a node turns too far between keys (animation.h), per shutter.
 inline constexpr size_t kMaxMotionSamples = 4096;
 

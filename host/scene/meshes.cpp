@@ -167,10 +167,9 @@ void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan&
     }
 }
 
-std::string too_large(uint64_t triangles) {
-    return "scene too large: " + str(triangles) + " triangles (drt's limit is " +
-           str(limits::kMaxSceneTriangles) + ", " + str(limits::kMaxBufferBytes >> 20) +
-           " MiB of " + str(limits::kGpuTriangleBytes) + "-byte triangles)";
+std::string too_large(uint64_t triangles, uint64_t limit) {
+    return "scene too large: " + str(triangles) + " triangles (drt's limit is " + str(limit) +
+           ", about 310 bytes of host memory each while loading and building the BVH)";
 }
 
 // Unit normal of the triangle's counter-clockwise front; any unit vector when it has no area.
@@ -185,7 +184,7 @@ glm::vec3 face_normal(const glm::vec3 p[3]) {
 // Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
 std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
                                                       const std::vector<size_t>& order,
-                                                      Warnings& warnings) {
+                                                      uint64_t max_triangles, Warnings& warnings) {
     std::vector<std::vector<PrimitivePlan>> plans(m.meshes.size());
     std::vector<uint64_t> mesh_triangles(m.meshes.size(), 0);
     size_t skipped_lines = 0, skipped_no_position = 0;
@@ -197,14 +196,14 @@ std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std:
             mesh_triangles[mi] += plans[mi].back().triangles;
         }
         all += mesh_triangles[mi];
-        if (all > limits::kMaxSceneTriangles) fail(too_large(all));
+        if (all > max_triangles) fail(too_large(all, max_triangles));
     }
     warnings.count("point and line primitives", skipped_lines, "skipped");
     warnings.count("primitives without POSITION", skipped_no_position, "skipped");
     uint64_t instanced = 0;
     for (size_t i : order) {
         if (m.nodes[i].mesh >= 0) instanced += mesh_triangles[size_t(m.nodes[i].mesh)];
-        if (instanced > limits::kMaxSceneTriangles) fail(too_large(instanced));
+        if (instanced > max_triangles) fail(too_large(instanced, max_triangles));
     }
     std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
     Decoded decoded(m);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "render/flatten.h"
+#include "scene/gltf.h"
 #include "scene/scene.h"
 
 #include <cmath>
@@ -13,6 +14,15 @@
 #include <cstring>
 
 namespace drt::fuzz {
+
+// The loader's options for a fuzz input: at most 2^21 triangles after instancing (drt's own
+// limit, 2^25, is some 10 GiB of host memory, reachable by a small file through instancing or
+// primitives sharing one accessor; libFuzzer's -rss_limit_mb of 4096 would call that a finding).
+inline LoadOptions load_options() {
+    LoadOptions o;
+    o.max_triangles = 1u << 21;
+    return o;
+}
 
 [[noreturn]] inline void broken(const char* what) {
     std::fprintf(stderr, "drt fuzz: invariant broken: %s\n", what);

@@ -142,7 +142,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::vector<unsigned char> file = glb(layout(bin.size(), data[0], data[1]), bin);
     drt::Scene scene;
     try {
-        scene = drt::load_gltf_memory(file, "fuzz.glb");
+        scene = drt::load_gltf_memory(file, "fuzz.glb", drt::fuzz::load_options());
     } catch (const drt::Error& e) {
         drt::fuzz::check_error(e.what());
         return 0;

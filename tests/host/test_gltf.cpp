@@ -300,8 +300,8 @@ TEST(GltfFiles, BadGeometryIsRefused) {
 }
 
 TEST(GltfFiles, TooLargeScenesAreRefusedBeforeDecoding) {
-    EXPECT_ERROR_HAS("drt/too_many_triangles.gltf", "too large: 3000000 triangles");
-    EXPECT_ERROR_HAS("drt/too_many_instances.gltf", "too large: 4000000 triangles");
+    EXPECT_ERROR_HAS("drt/too_many_triangles.gltf", "too large: 35000000 triangles");
+    EXPECT_ERROR_HAS("drt/too_many_instances.gltf", "too large: 34000000 triangles");
 }
 
 // ---- Geometry conventions ----------------------------------------------------------------------

@@ -290,19 +290,21 @@ def broken_geometry():
     b.scene([])
     write("unknown_required_extension.gltf", b.finish())
 
-    # 3 million triangles (non-indexed, all-zero unbacked POSITION): over 128 MiB of 48-byte
-    # triangles, refused before anything is decoded. (tinygltf refuses unbacked indices.)
+    # 35 million triangles in one mesh (ten non-indexed primitives sharing one all-zero
+    # unbacked POSITION of 3.5 million triangles, 126 MB, under the unbacked limit): over drt's
+    # 2^25-triangle limit, refused before anything is decoded. (tinygltf refuses unbacked
+    # indices.)
     b = Builder()
-    pos = b.unbacked(3 * 3000000, "VEC3", FLOAT)
-    b.mesh([{"attributes": {"POSITION": pos}}])
+    pos = b.unbacked(3 * 3500000, "VEC3", FLOAT)
+    b.mesh([{"attributes": {"POSITION": pos}}] * 10)
     b.scene([b.node(mesh=0)])
     write("too_many_triangles.gltf", b.finish())
 
-    # 2 million triangles fit; two instances of them do not.
+    # 2 million triangles fit; seventeen instances of them (34 million) do not.
     b = Builder()
     pos = b.unbacked(3 * 2000000, "VEC3", FLOAT)
     b.mesh([{"attributes": {"POSITION": pos}}])
-    b.scene([b.node(mesh=0), b.node(mesh=0)])
+    b.scene([b.node(mesh=0) for _ in range(17)])
     write("too_many_instances.gltf", b.finish())
 
     b = Builder()
