@@ -99,6 +99,7 @@ add_library(drt_core STATIC
   host/render/motion.cpp
   host/render/renderer.cpp
   host/render/sampler.cpp
+  host/render/textures.cpp
   ${DRT_SCENE_SOURCES}
   host/viewer/controls.cpp
   host/viewer/display.cpp

@@ -21,6 +21,9 @@ const bool HAS_GLASS = (FEATURES & FEATURE_GLASS) != 0u;
 const bool HAS_THIN_LENS = (FEATURES & FEATURE_THIN_LENS) != 0u;
 const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
+const bool HAS_TEXTURES = (FEATURES & FEATURE_TEXTURES) != 0u;
+const bool HAS_NORMAL_MAPS = (FEATURES & FEATURE_NORMAL_MAPS) != 0u;
+const bool HAS_ALPHA = (FEATURES & FEATURE_ALPHA) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals_ubo; };
 // The per-render constants, copied once from the uniform buffer by load_globals(), the first
@@ -43,8 +46,12 @@ DRT_TABLE(BINDING_LIGHTS, light_texels);
 DRT_TABLE(BINDING_PUNCTUAL, punctual_texels);
 DRT_TABLE(BINDING_MOTION_TRACKS, track_texels);
 DRT_TABLE(BINDING_MOTION_KEYS, key_texels);
+DRT_TABLE(BINDING_TEXTURES, texture_texels);
+DRT_TABLE(BINDING_MATERIAL_TEXTURES, material_texture_texels);
+DRT_TABLE(BINDING_ATTRIBUTES, attribute_texels);
 #undef DRT_TABLE
 layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
+layout(binding = BINDING_TEXELS, r32ui) uniform readonly restrict uimageBuffer image_texels;
 // What the kernels write.
 layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
@@ -120,6 +127,33 @@ MotionKey key_at(uint i) {
     uvec4 t = DRT_TEXEL(key_texels, KEY_TEXELS, i, 3u);
     return MotionKey(r0, r1, r2, uintBitsToFloat(t.x), t.y, t.z, t.w);
 }
+
+TextureInfo texture_at(uint i) {
+    uvec4 a = DRT_TEXEL(texture_texels, TEXTURE_INFO_TEXELS, i, 0u);
+    return TextureInfo(a.x, a.y, a.z, a.w);
+}
+
+// Slot k (0 base colour, 1 metallic-roughness, 2 emissive, 3 normal) of material i's textures.
+TextureSlot texture_slot(uint i, uint k) {
+    uvec4 a = DRT_TEXEL(material_texture_texels, MATERIAL_TEXTURES_TEXELS, i, SLOT_TEXELS * k);
+    uvec4 b = DRT_TEXEL(material_texture_texels, MATERIAL_TEXTURES_TEXELS, i, SLOT_TEXELS * k + 1u);
+    return TextureSlot(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w);
+}
+const uint SLOT_BASE_COLOR = 0u;
+const uint SLOT_METALLIC_ROUGHNESS = 1u;
+const uint SLOT_EMISSIVE = 2u;
+const uint SLOT_NORMAL = 3u;
+
+// Texel k (0-8, layout.h's member order) of triangle i's attributes.
+vec4 attribute_at(uint i, uint k) {
+    return uintBitsToFloat(DRT_TEXEL(attribute_texels, ATTRIBUTE_TEXELS, i, k));
+}
+const uint ATTRIBUTE_UV = 0u;
+const uint ATTRIBUTE_COLOR = 3u;
+const uint ATTRIBUTE_TANGENT = 6u;
+
+// One RGBA8 texel of the images buffer.
+vec4 image_texel(uint i) { return unpackUnorm4x8(imageLoad(image_texels, int(i)).x); }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers
 // and does not branch around code: both sides of every `if` run, masked, and a loop runs until

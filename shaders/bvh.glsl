@@ -9,6 +9,7 @@
 #include "intersect.glsl"
 #include "motion.glsl"
 #include "sampling.glsl"
+#include "textures.glsl"
 
 struct Hit {
     float t;
@@ -19,7 +20,8 @@ struct Hit {
 // Tests primitive `prim` and shortens hit.t when it is nearer. `from` is the primitive the ray
 // leaves (NONE for camera rays): a flat triangle cannot be met again by a ray leaving it, and a
 // ray leaving a sphere meets it again only at the far root, and only going inwards. Skipping
-// those roots makes leaving a surface exact whatever the rounding of the ray origin. `to` is
+// those roots makes leaving a surface exact whatever the rounding of the ray origin. A triangle
+// whose material has an alpha mode is tested for a hole at the hit (HAS_ALPHA). `to` is
 // the light a shadow ray aims at (NONE otherwise): it cannot hide its own sampled point, and
 // far from the origin the rounded end of the ray may lie just past it.
 bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
@@ -31,6 +33,9 @@ bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uin
         Triangle tri = triangle_at(prim, ray.time);
         vec2 bary;
         if (intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary)) {
+            // MASK and BLEND triangles may let the ray through here (textures.glsl).
+            if (HAS_ALPHA && alpha_hole(tri.material, prim, bary, ray.origin, ray.dir))
+                return false;
             hit.t = t;
             hit.prim = prim;
             hit.bary = bary;

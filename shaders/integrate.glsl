@@ -107,13 +107,34 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
         sh.p_err = GAMMA_1 * abs(sh.p) + GAMMA_3 * (abs(hit.bary.x * e1) + abs(hit.bary.y * e2));
         sh.ng = normalize(cross(e1, e2));
         sh.ns = sh.ng;
+        bool flipped = false;
         if (HAS_SHADING_NORMALS) {
             TriangleNormals tn = normals_at(hit.prim);
             vec3 n = b0 * tn.n0.xyz + hit.bary.x * tn.n1.xyz + hit.bary.y * tn.n2.xyz;
             if (HAS_MOTION && tri.motion != NONE)
                 n = transform_normal(pose(tri.motion, ray.time), n);
             if (dot(n, n) > 0.0) sh.ns = normalize(n);
-            if (dot(sh.ns, sh.ng) < 0.0) sh.ns = -sh.ns;
+            flipped = dot(sh.ns, sh.ng) < 0.0;
+            if (flipped) sh.ns = -sh.ns;
+        }
+        if (HAS_NORMAL_MAPS) {
+            // The normal map perturbs the file's own normal (before the turn to ng's side
+            // above), in the frame of the file's or the generated tangents. A perturbed normal
+            // below the geometric surface is dropped: it would face away from the side it shades.
+            TextureSlot slot = texture_slot(tri.material, SLOT_NORMAL);
+            if (slot.texture != NONE) {
+                vec4 tangent = tangent_at(hit.prim, hit.bary);
+                if (HAS_MOTION && tri.motion != NONE)
+                    tangent.xyz = transform_vector(pose(tri.motion, ray.time), tangent.xyz);
+                vec3 texel = sample_slot(slot, interpolate_attribute(hit.prim, ATTRIBUTE_UV,
+                                                                     hit.bary), false).rgb;
+                float scale = uintBitsToFloat(
+                    DRT_TEXEL(material_texels, MATERIAL_TEXELS, tri.material, 3u).z);
+                vec3 n = flipped ? -sh.ns : sh.ns;
+                vec3 mapped = mapped_normal(n, tangent, texel, scale);
+                if (flipped) mapped = -mapped;
+                if (dot(mapped, sh.ng) > 0.0) sh.ns = mapped;
+            }
         }
         sh.material = tri.material;
         sh.light = tri.light;
@@ -205,6 +226,9 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     }
     SurfaceHit sh = surface_at(ray, hit);
     Material m = material_at(sh.material);
+    // Textures apply to triangles (drt's spheres have no texture coordinates).
+    if (HAS_TEXTURES && (!HAS_SPHERES || hit.prim < globals.num_triangles))
+        apply_textures(m, sh.material, attributes_at(hit.prim, hit.bary));
     bool front = dot(ray.dir, sh.ng) < 0.0;
     vec3 ng = front ? sh.ng : -sh.ng; // facing the incoming ray
     vec3 ns = front ? sh.ns : -sh.ns; // on ng's side: glass's inside and outside

@@ -45,7 +45,12 @@ DRT_CONST uint BINDING_ACCUM = 9;      // uvec4[ACCUM_UVEC4S_PER_PIXEL * pixels]
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
 DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[] (texels): each moving node's keys
 DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[] (texels): the keys of all tracks
-DRT_CONST uint BINDING_COUNT = 13;
+// 13-15: the environment map's (another branch); a 16-byte placeholder each until it lands.
+DRT_CONST uint BINDING_TEXTURES = 16;  // TextureInfo[] (texels): each glTF texture's image, sampler
+DRT_CONST uint BINDING_TEXELS = 17;    // uint[] (R32UI texels): all images' RGBA8 texels, packed
+DRT_CONST uint BINDING_MATERIAL_TEXTURES = 18; // MaterialTextures[] (texels), by material
+DRT_CONST uint BINDING_ATTRIBUTES = 19; // TriangleAttributes[] (texels), by triangle
+DRT_CONST uint BINDING_COUNT = 20;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -58,7 +63,11 @@ DRT_CONST uint FEATURE_GLASS = 1u << 4;
 DRT_CONST uint FEATURE_THIN_LENS = 1u << 5;
 DRT_CONST uint FEATURE_MOTION = 1u << 6;
 DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
-DRT_CONST uint FEATURE_COUNT = 8; // bits in use (host/render/features.cpp names each)
+// Bits 8-9: the environment map's (another branch).
+DRT_CONST uint FEATURE_TEXTURES = 1u << 10;    // UVs, COLOR_0; base colour, metal-rough, emissive
+DRT_CONST uint FEATURE_NORMAL_MAPS = 1u << 11; // normalTexture in tangent space
+DRT_CONST uint FEATURE_ALPHA = 1u << 12;       // MASK / BLEND triangles: a test in traversal
+DRT_CONST uint FEATURE_COUNT = 13; // bits in use (host/render/features.cpp names each)
 
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
@@ -146,20 +155,70 @@ struct Sphere {
     uint pad0;
 };
 
-// Material flags.
+// Material flags. ALPHA_MASK and ALPHA_BLEND are glTF's alphaMode (OPAQUE: neither).
 DRT_CONST uint MATERIAL_DOUBLE_SIDED = 1u << 0;
+DRT_CONST uint MATERIAL_ALPHA_MASK = 1u << 1;
+DRT_CONST uint MATERIAL_ALPHA_BLEND = 1u << 2;
 
 struct Material {
-    vec4 base_color; // rgb linear albedo
+    vec4 base_color; // rgb linear albedo, a the baseColorFactor's alpha
     vec4 emission;   // rgb emitted radiance (emissiveFactor x emissiveStrength)
     float metallic;
     float roughness;
     float transmission;
     float ior;
     uint flags;
-    uint pad0;
-    uint pad1;
+    float alpha_cutoff; // MATERIAL_ALPHA_MASK: coverage below this is a hole
+    float normal_scale; // normalTexture.scale
     uint pad2;
+};
+
+// ---- Textures (shaders/textures.glsl, host/render/textures.cpp) ---------------------------------
+// Every image's texels, RGBA8 (R in the low byte: unpackUnorm4x8) one uint a texel, row after
+// row, images back to back in BINDING_TEXELS; a glTF texture is its image's place there and
+// its sampler's wrap modes and filter.
+DRT_CONST uint TEXTURE_WRAP_REPEAT = 0;
+DRT_CONST uint TEXTURE_WRAP_CLAMP = 1;
+DRT_CONST uint TEXTURE_WRAP_MIRROR = 2;
+DRT_CONST uint TEXTURE_WRAP_T_SHIFT = 2; // flags: wrap S in bits 0-1, wrap T in bits 2-3
+DRT_CONST uint TEXTURE_NEAREST = 1u << 4; // else bilinear
+
+struct TextureInfo {
+    uint offset; // first texel in BINDING_TEXELS
+    uint width;  // 0: no image (never sampled: its slots are NONE)
+    uint height;
+    uint flags;
+};
+
+// A material's use of a texture: uv' = (dot(u_row, (u, v, 1)), dot(v_row, (u, v, 1))) of
+// TEXCOORD_<texcoord> (KHR_texture_transform's matrix), texture NONE when the slot is empty.
+struct TextureSlot {
+    vec3 u_row;
+    uint texture;
+    vec3 v_row;
+    uint texcoord;
+};
+
+struct MaterialTextures {
+    TextureSlot base_color;         // sRGB rgb, linear alpha
+    TextureSlot metallic_roughness; // B metallic, G roughness
+    TextureSlot emissive;           // sRGB
+    TextureSlot normal;             // tangent space
+};
+
+// The vertex attributes of a triangle beyond position and normal: per corner k, uv_k =
+// (TEXCOORD_0, TEXCOORD_1), color_k = COLOR_0 (1 when absent), tangent_k = world-space
+// tangent (w: handedness; 0 when it has none).
+struct TriangleAttributes {
+    vec4 uv0;
+    vec4 uv1;
+    vec4 uv2;
+    vec4 color0;
+    vec4 color1;
+    vec4 color2;
+    vec4 tangent0;
+    vec4 tangent1;
+    vec4 tangent2;
 };
 
 // ---- Lights -----------------------------------------------------------------------------------
@@ -367,6 +426,10 @@ DRT_CONST uint AREA_LIGHT_TEXELS = 1;
 DRT_CONST uint PUNCTUAL_TEXELS = 4;
 DRT_CONST uint TRACK_TEXELS = 1;
 DRT_CONST uint KEY_TEXELS = 4;
+DRT_CONST uint TEXTURE_INFO_TEXELS = 1;
+DRT_CONST uint MATERIAL_TEXTURES_TEXELS = 8;
+DRT_CONST uint SLOT_TEXELS = 2;
+DRT_CONST uint ATTRIBUTE_TEXELS = 9;
 
 #ifdef __cplusplus
 static_assert(sizeof(BvhNode) == 16 * NODE_TEXELS);
@@ -378,7 +441,11 @@ static_assert(sizeof(AreaLight) == 16 * AREA_LIGHT_TEXELS);
 static_assert(sizeof(PunctualLight) == 16 * PUNCTUAL_TEXELS);
 static_assert(sizeof(MotionTrack) == 16 * TRACK_TEXELS);
 static_assert(sizeof(MotionKey) == 16 * KEY_TEXELS);
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_SHADING_NORMALS >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
+static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
+static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
+static_assert(sizeof(TriangleAttributes) == 16 * ATTRIBUTE_TEXELS);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_ALPHA >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);
@@ -390,7 +457,8 @@ DRT_AT(Sphere, center, 0); DRT_AT(Sphere, radius, 12); DRT_AT(Sphere, material, 
 DRT_AT(Sphere, light, 20); DRT_AT(Sphere, motion, 24);
 DRT_AT(Material, base_color, 0); DRT_AT(Material, emission, 16); DRT_AT(Material, metallic, 32);
 DRT_AT(Material, roughness, 36); DRT_AT(Material, transmission, 40); DRT_AT(Material, ior, 44);
-DRT_AT(Material, flags, 48);
+DRT_AT(Material, flags, 48); DRT_AT(Material, alpha_cutoff, 52); DRT_AT(Material, normal_scale, 56);
+DRT_AT(TextureSlot, texture, 12); DRT_AT(TextureSlot, texcoord, 28);
 DRT_AT(AreaLight, kind, 0); DRT_AT(AreaLight, prim, 4); DRT_AT(AreaLight, pick_probability, 8);
 DRT_AT(AreaLight, cdf, 12);
 DRT_AT(PunctualLight, position, 0); DRT_AT(PunctualLight, kind, 12);

@@ -10,6 +10,7 @@
 #include "intersect.glsl"
 #include "motion.glsl"
 #include "sampling.glsl"
+#include "textures.glsl"
 
 struct LightSample {
     vec3 dir;       // from the shading point towards the light, unit
@@ -98,6 +99,10 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
         bool front = dot(c, ls.dir) < 0.0;
         if (!front && (m.flags & MATERIAL_DOUBLE_SIDED) == 0u) return ls;
         ls.radiance = m.emission.rgb;
+        // A textured emitter: picked and placed by its factor alone, its texture (and alpha
+        // coverage) evaluated at the point placed (textures.glsl, emissive_texture_at).
+        if (HAS_TEXTURES) ls.radiance *= emissive_texture_at(tri.material, light.prim, b);
+        if (HAS_ALPHA) ls.radiance *= emitter_coverage(tri.material, light.prim, b);
         ls.pdf = light.pick_probability * triangle_pdf(tri, p, q);
     } else {
         Sphere sp = sphere_at(light.prim, time);

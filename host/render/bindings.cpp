@@ -14,7 +14,8 @@ std::vector<VkDescriptorType> render_bindings() {
     for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_PRIM_INDEX, gpu::BINDING_TRIANGLES,
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
-                       gpu::BINDING_MOTION_KEYS})
+                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
+                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_ATTRIBUTES})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
 }
@@ -62,11 +63,20 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
+    b[gpu::BINDING_TEXTURES] = texels(ctx, flat.textures, "textures");
+    b[gpu::BINDING_TEXELS] = texels(ctx, flat.texels, "texture images");
+    b[gpu::BINDING_MATERIAL_TEXTURES] = texels(ctx, flat.material_textures, "material textures");
+    b[gpu::BINDING_ATTRIBUTES] = texels(ctx, flat.attributes, "vertex attributes");
     uint64_t pixels = uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
     b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "statistics");
+    // Bindings no kernel declares yet (layout.h: 13-15 are the environment map's) still need
+    // a buffer for the descriptor set to be complete.
+    for (vk::Buffer& unused : b)
+        if (unused.handle() == VK_NULL_HANDLE)
+            unused = vk::Buffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "unused binding");
     return b;
 }
 

@@ -7,6 +7,7 @@
 #include "render/lights.h"
 #include "render/materials.h"
 #include "render/motion.h"
+#include "render/textures.h"
 
 namespace drt {
 
@@ -33,6 +34,11 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.normals = std::move(geometry.normals);
     f.spheres = std::move(geometry.spheres);
     f.punctual = pack_punctual_lights(scene, moving);
+    TextureTable textures = pack_textures(scene);
+    f.textures = std::move(textures.textures);
+    f.texels = std::move(textures.texels);
+    f.material_textures = std::move(textures.materials);
+    f.attributes = std::move(textures.attributes);
     return f;
 }
 

@@ -26,6 +26,12 @@ struct FlatScene {
     std::vector<gpu::PunctualLight> punctual;
     std::vector<gpu::MotionTrack> tracks; // empty unless something moves while the shutter is open
     std::vector<gpu::MotionKey> keys;
+    // Textures (render/textures.h): all empty when no material is textured and no triangle
+    // has vertex colours.
+    std::vector<gpu::TextureInfo> textures;
+    std::vector<uint32_t> texels;
+    std::vector<gpu::MaterialTextures> material_textures;
+    std::vector<gpu::TriangleAttributes> attributes;
     Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
 };
 

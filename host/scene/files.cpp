@@ -3,14 +3,13 @@
 // encoded). drt's policy (docs/reliability.md, "Files a scene may reach"): a URI is a data URI
 // or a relative path that stays inside the folder of the scene file (no scheme, no absolute
 // path, no ".." above the folder); the file it names must be a regular file of at most
-// limits::kMaxFileBytes. check_uri applies the first part to the JSON's URIs, with their
-// place; tinygltf reads files only through the callbacks below, which apply all of it again
+// limits::kMaxFileBytes, images as well as buffers (textures.cpp decodes them). check_uri
+// applies the first part to the JSON's URIs, with their place; tinygltf reads files only through the callbacks below, which apply all of it again
 // to the path tinygltf resolved. A scene loaded from memory reaches no files.
 #include "scene/gltf_internal.h"
 
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 namespace drt::gltf {
 
@@ -71,12 +70,6 @@ bool read_file(std::vector<unsigned char>* out, std::string* err, const std::str
                void* user) {
     const FileAccess& access = *static_cast<const FileAccess*>(user);
     std::optional<fs::path> p = inside(access, path);
-    if (p && access.images.count(p->string())) {
-        // drt ignores textures (gltf.cpp's image loader skips them): an image file is not read
-        // (nor opened: it may be anything), however many images name it.
-        out->assign(1, 0);
-        return true;
-    }
     uint64_t size = 0;
     std::string why = p ? refuse(*p, size) : "outside the scene's folder";
     if (why.empty()) {
@@ -163,18 +156,6 @@ std::vector<unsigned char> read_scene_file(const std::string& path) {
     if (f.bad()) fail("cannot read the file");
     if (bytes.empty()) fail("empty file, not glTF");
     return bytes;
-}
-
-void skip_images(FileAccess& access, const std::vector<std::string>& images,
-                 const std::vector<std::string>& buffers) {
-    auto absolute = [&](const std::string& rel) {
-        return (access.folder / rel).lexically_normal();
-    };
-    std::set<std::string> read;
-    for (const std::string& b : buffers)
-        read.insert(absolute(b).string());
-    for (const std::string& i : images)
-        if (!read.count(absolute(i).string())) access.images.insert(absolute(i).string());
 }
 
 FileAccess file_access(const std::string& scene_path) {

@@ -95,10 +95,22 @@ std::vector<unsigned char> rebuild_glb(const std::vector<unsigned char>& bytes, 
     return out;
 }
 
-// Textures are ignored: decoding images would only cost time and risk.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
-    return true;
+// tinygltf's warnings about image files it could not read (LoadExternalFile, ParseImage):
+// convert_images says it once per image, in its own words.
+std::string without_image_warnings(const std::string& warn) {
+    std::string out;
+    size_t start = 0;
+    while (start < warn.size()) {
+        size_t end = warn.find('\n', start);
+        if (end == std::string::npos) end = warn.size();
+        const std::string line = warn.substr(start, end - start);
+        const bool image = line.find("for image[") != std::string::npos ||
+                           line.rfind("File not found", 0) == 0 ||
+                           line.rfind("File read error", 0) == 0;
+        if (!image && !line.empty()) out += line + "\n";
+        start = end + 1;
+    }
+    return out;
 }
 
 json parse_json(const std::string& text) {
@@ -116,7 +128,7 @@ json parse_json(const std::string& text) {
 // does not make: the JSON's depth and size on its raw text (json_scan.cpp), then its schema
 // (gltf_schema.cpp), which may rewrite it. External files are read as `access` allows.
 Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
-                  std::set<int>& unknown_type_accessors, Warnings& warnings) {
+                  std::set<int>& unknown_type_accessors, ImageStore& images, Warnings& warnings) {
     const bool glb = is_glb(bytes);
     GlbJson chunk{0, bytes.size()};
     if (glb) chunk = glb_json_chunk(bytes);
@@ -130,7 +142,6 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
         json doc = parse_json(text);
         SchemaReport report = check_schema(doc);
         unknown_type_accessors = std::move(report.unknown_type_accessors);
-        skip_images(access, report.image_files, report.buffer_files);
         if (report.changed) {
             text = doc.dump();
             if (glb) bytes = rebuild_glb(bytes, chunk, text);
@@ -138,7 +149,7 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
     } // the document is freed before tinygltf parses its own
 
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(skip_image, nullptr);
+    loader.SetImageLoader(decode_image, &images);
     loader.SetFsCallbacks(file_callbacks(access));
     Model model;
     std::string err, warn;
@@ -149,23 +160,20 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
                                                unsigned(text.size()), base_dir);
     // tinygltf sometimes records an error and carries on; drt takes any error as fatal.
     if (!ok || !err.empty()) fail(err.empty() ? "tinygltf could not load it" : one_line(err));
+    warn = without_image_warnings(warn);
     if (!warn.empty()) warnings.add(one_line(warn));
     return model;
 }
 
 void file_warnings(const Model& m, size_t unknown_types, Warnings& warnings) {
-    if (!m.textures.empty())
-        warnings.count("textures", m.textures.size(), "ignored");
-    else
-        warnings.count("images", m.images.size(), "ignored");
     warnings.count("skins", m.skins.size(), "ignored");
     warnings.count("accessors of unknown type", unknown_types, "ignored");
     for (const std::string& e : m.extensionsUsed)
         if (!kImplementedExtensions.count(e)) warnings.add("extension " + e + " ignored");
 }
 
-Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOptions& options,
-                  Warnings& warnings) {
+Scene build_scene(const Model& m, const std::set<int>& unknown, ImageStore& images,
+                  const LoadOptions& options, Warnings& warnings) {
     Scene scene;
     validate_buffers(m);
     for (size_t i = 0; i < m.accessors.size(); ++i)
@@ -178,11 +186,14 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, const LoadOption
     validate_lights(m, warnings);
     file_warnings(m, unknown.size(), warnings);
 
+    convert_images(m, images, warnings, scene);
     scene.materials.push_back(Material{}); // drt's default: diffuse grey 0.8
     for (size_t i = 0; i < m.materials.size(); ++i)
-        scene.materials.push_back(convert_material(m, i, warnings));
+        scene.materials.push_back(convert_material(m, i, scene, warnings));
+    for (const tinygltf::Material& g : m.materials)
+        scene.occlusion_textures |= g.occlusionTexture.index >= 0;
     const Rig rig = build_rig(m, parent, unknown, scene, warnings);
-    const auto meshes = decode_meshes(m, unknown, order, warnings);
+    const auto meshes = decode_meshes(m, unknown, order, scene.materials, warnings);
     scene.background = read_background(m, scene_index);
 
     const int cam_node = choose_camera(m, order, options.camera, scene, warnings);
@@ -228,9 +239,10 @@ namespace {
 Scene load(std::vector<unsigned char> bytes, gltf::FileAccess access, const LoadOptions& options) {
     gltf::Warnings warnings;
     std::set<int> unknown_type_accessors;
+    gltf::ImageStore images;
     gltf::Model model =
-        gltf::parse_model(std::move(bytes), access, unknown_type_accessors, warnings);
-    Scene scene = gltf::build_scene(model, unknown_type_accessors, options, warnings);
+        gltf::parse_model(std::move(bytes), access, unknown_type_accessors, images, warnings);
+    Scene scene = gltf::build_scene(model, unknown_type_accessors, images, options, warnings);
     scene.warnings = std::move(warnings.list);
     return scene;
 }

@@ -13,6 +13,7 @@
 #include <tiny_gltf.h>
 
 #include <filesystem>
+#include <map>
 #include <string_view>
 
 #include <algorithm>
@@ -83,7 +84,6 @@ inline bool all_finite(const glm::vec3& v) {
 struct FileAccess {
     std::filesystem::path folder;
     bool allowed = false;
-    std::set<std::string> images; // absolute paths of image files, which are not read
 };
 // The scene file's bytes, at most limits::kMaxFileBytes.
 std::vector<unsigned char> read_scene_file(const std::string& path);
@@ -93,9 +93,6 @@ tinygltf::FsCallbacks file_callbacks(FileAccess& access);
 // A buffer's or image's URI (not a data URI) must be a relative path inside the scene's folder;
 // returns it percent-decoded (as tinygltf decodes it).
 std::string check_uri(const std::string& uri, const std::string& place);
-// Marks the files that only images name (relative paths, decoded) as not to be read.
-void skip_images(FileAccess& access, const std::vector<std::string>& images,
-                 const std::vector<std::string>& buffers);
 
 // ---- json_scan.cpp: nesting depth and value count on the raw JSON -------------------------------
 
@@ -141,9 +138,29 @@ std::vector<uint32_t> motion_tracks(const Model& m, const Rig& rig,
                                     const std::vector<glm::mat4>& world_open,
                                     const std::vector<uint32_t>& targets, Scene& scene);
 
+// ---- textures.cpp: images, samplers, textures, a material's textureInfo -----------------------
+
+// Images decoded while tinygltf parses (its LoadImageData callback), by image index, and why
+// those that failed did.
+struct ImageStore {
+    std::vector<Image8> decoded;
+    std::map<int, std::string> failures;
+    uint64_t bytes = 0; // decoded so far, against limits::kMaxImageBytes
+};
+bool decode_image(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                  int req_width, int req_height, const unsigned char* bytes, int size,
+                  void* user);
+// Scene::images and Scene::textures; one warning for each used image that has no pixels.
+void convert_images(const Model& m, ImageStore& store, Warnings& warnings, Scene& scene);
+// A textureInfo (texCoord given separately: a normalTexture's is its own struct's) as a slot
+// of the Scene's textures, with KHR_texture_transform; unused when its image is missing.
+TextureSlot texture_slot(const Model& m, const Scene& scene, const tinygltf::TextureInfo& info,
+                         double texcoord, const std::string& where, Warnings& warnings);
+
 // ---- materials.cpp ----------------------------------------------------------------------------
 
-Material convert_material(const Model& m, size_t i, Warnings& warnings);
+// Needs scene.textures (convert_images) for its texture slots.
+Material convert_material(const Model& m, size_t i, const Scene& scene, Warnings& warnings);
 
 // ---- meshes.cpp: mesh primitives --------------------------------------------------------------
 
@@ -152,14 +169,29 @@ struct LocalTriangle {
     glm::vec3 n[3];
     bool has_normals = false;
     uint32_t material = 0;
+    uint32_t attributes = NO_INDEX; // into LocalMesh::attributes (tangents in the mesh's space)
+};
+
+struct LocalMesh {
+    std::vector<LocalTriangle> triangles;
+    std::vector<TriangleAttributes> attributes; // only of primitives whose material needs them
 };
 
 // Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
-std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
-                                                      const std::vector<size_t>& order,
-                                                      Warnings& warnings);
-void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
-                   uint32_t motion, const std::string& where, Scene& scene);
+// A primitive carries TriangleAttributes when its material is textured or it has COLOR_0;
+// tangents are generated from the normal texture's UVs when the file has none.
+std::vector<LocalMesh> decode_meshes(const Model& m, const std::set<int>& unknown,
+                                     const std::vector<size_t>& order,
+                                     const std::vector<Material>& materials, Warnings& warnings);
+void instance_mesh(const LocalMesh& mesh, const glm::mat4& world, uint32_t node, uint32_t motion,
+                   const std::string& where, Scene& scene);
+// Per-vertex tangents of an indexed triangle list (3 indices a triangle) from its UVs (see
+// meshes.cpp): xyz unit and orthogonal to the vertex normal, w the handedness; zero where the
+// UVs give no direction.
+std::vector<glm::vec4> generate_tangents(const std::vector<glm::vec3>& positions,
+                                         const std::vector<glm::vec3>& normals,
+                                         const std::vector<glm::vec2>& uvs,
+                                         const std::vector<uint32_t>& indices);
 
 // ---- spheres.cpp ------------------------------------------------------------------------------
 

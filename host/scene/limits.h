@@ -61,6 +61,12 @@ inline constexpr uint64_t kMaxUnbackedAccessorBytes = 3 * kMaxSceneTriangles * 1
 // more vertices than their primitives use.
 inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
 
+// Decoded images, 8-bit RGBA: one image of at most 2^26 texels (8192 x 8192, 256 MiB), all
+// together at most 1 GiB, checked on the image header before stb_image allocates. The
+// renderer keeps them in one texel buffer, which the device bounds again (maxTexelBufferElements).
+inline constexpr uint64_t kMaxImageTexels = 1ull << 26;
+inline constexpr uint64_t kMaxImageBytes = 1ull << 30;
+
 // Animation keys, counted over the channels: each channel keeps its own decoded times and values
 // (20 bytes a key), and channels may share one accessor, so the file's bytes do not bound them.
 inline constexpr uint64_t kMaxAnimationKeys = 1ull << 22;

@@ -1,7 +1,9 @@
 // materials.cpp — glTF materials as drt's Material (docs/conventions.md, "Materials"):
 // pbrMetallicRoughness factors, emission with KHR_materials_emissive_strength,
 // KHR_materials_transmission and KHR_materials_ior; the glTF schema's defaults for what a material
-// leaves out. Textures and alpha modes are ignored (warned).
+// leaves out; the base colour, metallic-roughness, emissive and normal textures (textures.cpp
+// makes the slots) and the alpha mode. occlusionTexture is ignored on purpose: the path tracer
+// traces occlusion (`drt info` says so); transmissionTexture is ignored with a warning.
 #include "scene/gltf_internal.h"
 
 namespace drt::gltf {
@@ -15,7 +17,7 @@ float unit_factor(double v, const std::string& where, const char* what) {
 
 } // namespace
 
-Material convert_material(const Model& m, size_t i, Warnings& warnings) {
+Material convert_material(const Model& m, size_t i, const Scene& scene, Warnings& warnings) {
     const tinygltf::Material& g = m.materials[i];
     const std::string where = label("material", g.name, i);
     Material out;
@@ -24,7 +26,7 @@ Material convert_material(const Model& m, size_t i, Warnings& warnings) {
     if (pbr.baseColorFactor.size() != 4) fail(where + ": baseColorFactor needs 4 values");
     for (int c = 0; c < 3; ++c)
         out.base_color[c] = unit_factor(pbr.baseColorFactor[size_t(c)], where, "baseColorFactor");
-    unit_factor(pbr.baseColorFactor[3], where, "baseColorFactor");
+    out.alpha = unit_factor(pbr.baseColorFactor[3], where, "baseColorFactor");
     out.metallic = unit_factor(pbr.metallicFactor, where, "metallicFactor");
     out.roughness = unit_factor(pbr.roughnessFactor, where, "roughnessFactor");
     if (g.emissiveFactor.size() != 3) fail(where + ": emissiveFactor needs 3 values");
@@ -53,7 +55,31 @@ Material convert_material(const Model& m, size_t i, Warnings& warnings) {
     if (eta < 1.0) fail(where + ": ior must be >= 1");
     out.ior = float(eta);
     out.double_sided = g.doubleSided;
-    if (!g.alphaMode.empty() && g.alphaMode != "OPAQUE") warnings.add("alpha modes ignored");
+
+    auto slot = [&](const tinygltf::TextureInfo& t, const char* what) {
+        return texture_slot(m, scene, t, t.texCoord, where + " " + what, warnings);
+    };
+    out.base_color_texture = slot(pbr.baseColorTexture, "baseColorTexture");
+    out.metallic_roughness_texture = slot(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");
+    out.emissive_texture = slot(g.emissiveTexture, "emissiveTexture");
+    tinygltf::TextureInfo normal;
+    normal.index = g.normalTexture.index;
+    normal.texCoord = g.normalTexture.texCoord;
+    normal.extensions = g.normalTexture.extensions;
+    out.normal_texture = slot(normal, "normalTexture");
+    if (!finite(g.normalTexture.scale)) fail(where + ": normalTexture scale must be finite");
+    out.normal_scale = float(g.normalTexture.scale);
+    if (transmission && transmission->Has("transmissionTexture"))
+        warnings.add("transmissionTexture ignored (transmissionFactor used)");
+
+    // Alpha (glTF 2.0 spec 3.9.4): OPAQUE ignores it, MASK cuts out below alphaCutoff, BLEND
+    // is stochastic transparency in drt (docs/conventions.md, "Textures").
+    if (g.alphaMode == "MASK") out.alpha_mode = AlphaMode::Mask;
+    else if (g.alphaMode == "BLEND") out.alpha_mode = AlphaMode::Blend;
+    else if (!g.alphaMode.empty() && g.alphaMode != "OPAQUE")
+        fail(where + ": alphaMode \"" + g.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    if (!finite(g.alphaCutoff) || g.alphaCutoff < 0.0) fail(where + ": alphaCutoff must be >= 0");
+    out.alpha_cutoff = float(g.alphaCutoff);
     return out;
 }
 

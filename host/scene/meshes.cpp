@@ -2,6 +2,8 @@
 // against drt's triangle limit before any data is read, each mesh decoded once in its own space
 // (lists, strips with alternating winding, fans), then instanced under a node's world matrix
 // with inverse-transpose normals and mirrored transforms keeping the front face (spec 3.7.2.1).
+// TEXCOORD_0/1, COLOR_0 and TANGENT are read for the primitives that need them (a textured
+// material, or vertex colours); tangents missing from the file are generated from the UVs.
 #include "scene/gltf_internal.h"
 
 #include <algorithm>
@@ -16,6 +18,9 @@ struct PrimitivePlan {
     int position = -1;
     int normal = -1;
     int indices = -1;
+    int texcoord[2] = {-1, -1};
+    int color = -1;
+    int tangent = -1;
     int mode = TINYGLTF_MODE_TRIANGLES;
     uint32_t material = 0;
     uint64_t triangles = 0;
@@ -36,12 +41,25 @@ PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::se
             if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != kFloat)
                 fail(where + ": " + name + " must be VEC3 FLOAT");
             (name == "POSITION" ? plan.position : plan.normal) = index;
-        } else if (name.rfind("COLOR_", 0) == 0) {
-            warnings.add("vertex colours ignored");
-        } else if (name.rfind("TEXCOORD_", 0) == 0) {
-            warnings.add("texture coordinates ignored");
+        } else if (name == "TEXCOORD_0" || name == "TEXCOORD_1") {
+            // VEC2 of float or normalized unsigned byte / short (spec 3.7.2.1).
+            if (a.type != TINYGLTF_TYPE_VEC2 ||
+                !(a.componentType == kFloat ||
+                  (a.normalized && (a.componentType == kUByte || a.componentType == kUShort))))
+                fail(where + ": " + name + " must be VEC2 float or normalized unsigned byte/short");
+            plan.texcoord[name == "TEXCOORD_1"] = index;
+        } else if (name == "COLOR_0") {
+            if ((a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4) ||
+                !(a.componentType == kFloat ||
+                  (a.normalized && (a.componentType == kUByte || a.componentType == kUShort))))
+                fail(where + ": COLOR_0 must be VEC3/VEC4 float or normalized unsigned byte/short");
+            plan.color = index;
+        } else if (name.rfind("COLOR_", 0) == 0 || name.rfind("TEXCOORD_", 0) == 0) {
+            warnings.add("vertex colours and texture coordinates beyond COLOR_0, TEXCOORD_1 ignored");
         } else if (name == "TANGENT") {
-            warnings.add("tangents ignored");
+            if (a.type != TINYGLTF_TYPE_VEC4 || a.componentType != kFloat)
+                fail(where + ": TANGENT must be VEC4 FLOAT");
+            plan.tangent = index;
         } else if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) {
             warnings.add("skinning attributes ignored");
         }
@@ -51,9 +69,9 @@ PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::se
         fail(where + ": material " + std::to_string(p.material) + " does not exist");
     plan.material = uint32_t(p.material + 1);
     uint64_t vertices = plan.position >= 0 ? m.accessors[size_t(plan.position)].count : 0;
-    if (plan.normal >= 0 && plan.position >= 0 &&
-        m.accessors[size_t(plan.normal)].count != vertices)
-        fail(where + ": NORMAL and POSITION have different counts");
+    for (int a : {plan.normal, plan.texcoord[0], plan.texcoord[1], plan.color, plan.tangent})
+        if (a >= 0 && plan.position >= 0 && m.accessors[size_t(a)].count != vertices)
+            fail(where + ": its attributes and POSITION have different counts");
     uint64_t n = vertices;
     if (p.indices >= 0 || p.indices < -1) {
         const auto& a = accessor_ref(m, p.indices, unknown, where + " indices");
@@ -96,12 +114,13 @@ class Decoded {
   public:
     explicit Decoded(const Model& m) : m_(m) {}
 
-    // A VEC3 FLOAT accessor (POSITION, NORMAL), all finite; the first primitive to use it names
-    // the error.
-    const std::vector<float>& floats(int i, const std::string& where, const char* what) {
+    // A float (or normalized) accessor of `components` (POSITION, NORMAL: 3), all finite; the
+    // first primitive to use it names the error.
+    const std::vector<float>& floats(int i, const std::string& where, const char* what,
+                                     uint64_t components = 3) {
         auto it = floats_.find(i);
         if (it != floats_.end()) return it->second;
-        spend(m_.accessors[size_t(i)].count * 3 * sizeof(float));
+        spend(m_.accessors[size_t(i)].count * components * sizeof(float));
         std::vector<float> v = read_floats(m_, size_t(i));
         if (!std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }))
             fail(where + ": " + what + " contains NaN or infinite values");
@@ -134,8 +153,75 @@ class Decoded {
     uint64_t bytes_ = 0;
 };
 
+// Whether a primitive carries TriangleAttributes: its material samples a texture, has alpha
+// (MASK and BLEND read baseColorTexture's alpha and COLOR_0's), or it has vertex colours.
+bool needs_attributes(const PrimitivePlan& plan, const Material& material) {
+    return material.textured() || plan.color >= 0;
+}
+
+void decode_attributes(const PrimitivePlan& plan, const Material& material, Decoded& decoded,
+                       const std::string& where, const std::vector<float>& pos,
+                       const std::vector<float>& nor, const std::vector<uint32_t>& idx,
+                       size_t first, LocalMesh& out) {
+    const size_t vertices = pos.size() / 3;
+    const std::vector<float>* uv[2] = {nullptr, nullptr};
+    for (int s = 0; s < 2; ++s)
+        if (plan.texcoord[s] >= 0)
+            uv[s] = &decoded.floats(plan.texcoord[s], where, s ? "TEXCOORD_1" : "TEXCOORD_0", 2);
+    const std::vector<float>* color = nullptr;
+    size_t color_n = 0;
+    if (plan.color >= 0) {
+        color = &decoded.floats(plan.color, where, "COLOR_0", 4);
+        color_n = color->size() / vertices;
+    }
+    std::vector<glm::vec4> tangents;
+    if (plan.tangent >= 0) {
+        const std::vector<float>& t = decoded.floats(plan.tangent, where, "TANGENT", 4);
+        tangents.resize(vertices);
+        for (size_t v = 0; v < vertices; ++v)
+            tangents[v] = glm::vec4(t[4 * v], t[4 * v + 1], t[4 * v + 2], t[4 * v + 3] < 0 ? -1 : 1);
+    } else if (material.normal_texture.used() && uv[material.normal_texture.texcoord]) {
+        // No TANGENT: generated from the normal texture's UVs over the primitive's triangles.
+        const std::vector<float>& u = *uv[material.normal_texture.texcoord];
+        std::vector<glm::vec3> p(vertices), n;
+        std::vector<glm::vec2> t(vertices);
+        for (size_t v = 0; v < vertices; ++v) {
+            p[v] = glm::vec3(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+            t[v] = glm::vec2(u[2 * v], u[2 * v + 1]);
+        }
+        if (!nor.empty()) {
+            n.resize(vertices);
+            for (size_t v = 0; v < vertices; ++v)
+                n[v] = glm::vec3(nor[3 * v], nor[3 * v + 1], nor[3 * v + 2]);
+        }
+        std::vector<uint32_t> corners(3 * plan.triangles);
+        for (uint64_t tr = 0; tr < plan.triangles; ++tr)
+            for (int k = 0; k < 3; ++k) {
+                uint32_t c = corner(plan.mode, tr, k);
+                corners[3 * tr + uint64_t(k)] = idx.empty() ? c : idx[c];
+            }
+        tangents = generate_tangents(p, n, t, corners);
+    }
+    for (uint64_t tr = 0; tr < plan.triangles; ++tr) {
+        TriangleAttributes a;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t c = corner(plan.mode, tr, k);
+            uint32_t v = idx.empty() ? c : idx[c];
+            for (int s = 0; s < 2; ++s)
+                if (uv[s]) a.uv[s][k] = glm::vec2((*uv[s])[2 * v], (*uv[s])[2 * v + 1]);
+            if (color)
+                for (size_t ch = 0; ch < color_n; ++ch) a.color[k][int(ch)] = (*color)[color_n * v + ch];
+            if (!tangents.empty()) a.tangent[k] = tangents[v];
+        }
+        out.triangles[first + tr].attributes = uint32_t(out.attributes.size());
+        out.attributes.push_back(a);
+    }
+}
+
 void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan& plan,
-                      Decoded& decoded, std::vector<LocalTriangle>& out) {
+                      const std::vector<Material>& materials, Decoded& decoded, LocalMesh& mesh) {
+    std::vector<LocalTriangle>& out = mesh.triangles;
+    const size_t first = out.size();
     if (plan.triangles == 0) return;
     const std::string where = mesh_label(m, mi, pi);
     const std::vector<float>& pos = decoded.floats(plan.position, where, "POSITION");
@@ -165,6 +251,9 @@ void decode_primitive(const Model& m, size_t mi, size_t pi, const PrimitivePlan&
         }
         out.push_back(tri);
     }
+    const Material& material = materials[plan.material];
+    if (needs_attributes(plan, material))
+        decode_attributes(plan, material, decoded, where, pos, nor, idx, first, mesh);
 }
 
 std::string too_large(uint64_t triangles) {
@@ -183,9 +272,9 @@ glm::vec3 face_normal(const glm::vec3 p[3]) {
 } // namespace
 
 // Validates every mesh (used or not) and decodes it once, in its own space; instances share it.
-std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std::set<int>& unknown,
-                                                      const std::vector<size_t>& order,
-                                                      Warnings& warnings) {
+std::vector<LocalMesh> decode_meshes(const Model& m, const std::set<int>& unknown,
+                                     const std::vector<size_t>& order,
+                                     const std::vector<Material>& materials, Warnings& warnings) {
     std::vector<std::vector<PrimitivePlan>> plans(m.meshes.size());
     std::vector<uint64_t> mesh_triangles(m.meshes.size(), 0);
     size_t skipped_lines = 0, skipped_no_position = 0;
@@ -206,24 +295,24 @@ std::vector<std::vector<LocalTriangle>> decode_meshes(const Model& m, const std:
         if (m.nodes[i].mesh >= 0) instanced += mesh_triangles[size_t(m.nodes[i].mesh)];
         if (instanced > limits::kMaxSceneTriangles) fail(too_large(instanced));
     }
-    std::vector<std::vector<LocalTriangle>> meshes(m.meshes.size());
+    std::vector<LocalMesh> meshes(m.meshes.size());
     Decoded decoded(m);
     for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
-        meshes[mi].reserve(size_t(mesh_triangles[mi]));
+        meshes[mi].triangles.reserve(size_t(mesh_triangles[mi]));
         for (size_t pi = 0; pi < plans[mi].size(); ++pi)
-            decode_primitive(m, mi, pi, plans[mi][pi], decoded, meshes[mi]);
+            decode_primitive(m, mi, pi, plans[mi][pi], materials, decoded, meshes[mi]);
     }
     return meshes;
 }
 
-void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& world, uint32_t node,
-                   uint32_t motion, const std::string& where, Scene& scene) {
+void instance_mesh(const LocalMesh& mesh, const glm::mat4& world, uint32_t node, uint32_t motion,
+                   const std::string& where, Scene& scene) {
     const glm::mat3 linear(world);
     const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
     // A mirroring transform turns counter-clockwise into clockwise; swapping two corners keeps
     // the front face (emission, glass orientation) where the file meant it (glTF 3.7.2.1).
     const bool mirrored = glm::determinant(linear) < 0.0f;
-    for (const LocalTriangle& lt : mesh) {
+    for (const LocalTriangle& lt : mesh.triangles) {
         Triangle t;
         t.material = lt.material;
         t.node = node;
@@ -245,12 +334,80 @@ void instance_mesh(const std::vector<LocalTriangle>& mesh, const glm::mat4& worl
             float len = glm::length(n);
             t.n[k] = len > 0.0f && std::isfinite(len) ? n / len : face;
         }
+        if (lt.attributes != NO_INDEX) {
+            // The corners follow the positions' swap; tangents are vectors of the surface
+            // (transformed by the linear part), and a mirror flips the bitangent's side.
+            const TriangleAttributes& la = mesh.attributes[lt.attributes];
+            TriangleAttributes a;
+            for (int k = 0; k < 3; ++k) {
+                int src = mirrored && k > 0 ? 3 - k : k;
+                a.uv[0][k] = la.uv[0][src];
+                a.uv[1][k] = la.uv[1][src];
+                a.color[k] = la.color[src];
+                glm::vec3 tw = linear * glm::vec3(la.tangent[src]);
+                float len = glm::length(tw);
+                a.tangent[k] = len > 0.0f && std::isfinite(len)
+                                   ? glm::vec4(tw / len, mirrored ? -la.tangent[src].w
+                                                                  : la.tangent[src].w)
+                                   : glm::vec4(0.0f);
+            }
+            t.attributes = uint32_t(scene.attributes.size());
+            scene.attributes.push_back(a);
+        }
         for (const glm::vec3& p : t.p) {
             scene.bounds_lo = glm::min(scene.bounds_lo, p);
             scene.bounds_hi = glm::max(scene.bounds_hi, p);
         }
         scene.triangles.push_back(t);
     }
+}
+
+// Tangents from UV derivatives (Lengyel, "Computing Tangent Space Basis Vectors for an
+// Arbitrary Mesh", 2001; in the spirit of MikkTSpace, Mikkelsen 2008, which glTF names for
+// generated tangents, without its angle weights and vertex splitting): each triangle's tangent
+// T and bitangent B solve e1 = du1 T + dv1 B, e2 = du2 T + dv2 B; they are summed at its
+// vertices, and each vertex's T is made orthogonal to its normal (Gram-Schmidt), with
+// handedness w = sign((N x T) . B). glTF's v runs down the image while a normal map's green
+// points up it, so v is negated first (as the exporters that write MikkTSpace tangents do): a
+// quad whose image stands upright gets T along +u and w = +1.
+std::vector<glm::vec4> generate_tangents(const std::vector<glm::vec3>& positions,
+                                         const std::vector<glm::vec3>& normals,
+                                         const std::vector<glm::vec2>& uvs,
+                                         const std::vector<uint32_t>& indices) {
+    const size_t n = positions.size();
+    std::vector<glm::dvec3> tan(n, glm::dvec3(0.0)), bit(n, glm::dvec3(0.0)), face(n, glm::dvec3(0.0));
+    for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const uint32_t i0 = indices[t], i1 = indices[t + 1], i2 = indices[t + 2];
+        const glm::dvec3 e1 = glm::dvec3(positions[i1] - positions[i0]);
+        const glm::dvec3 e2 = glm::dvec3(positions[i2] - positions[i0]);
+        const glm::dvec2 d1(uvs[i1].x - uvs[i0].x, -(uvs[i1].y - uvs[i0].y));
+        const glm::dvec2 d2(uvs[i2].x - uvs[i0].x, -(uvs[i2].y - uvs[i0].y));
+        const double det = d1.x * d2.y - d2.x * d1.y;
+        const glm::dvec3 fn = glm::cross(e1, e2);
+        for (uint32_t i : {i0, i1, i2}) face[i] += fn;
+        if (!(std::abs(det) > 0.0)) continue; // no UV area: no direction
+        const glm::dvec3 T = (e1 * d2.y - e2 * d1.y) / det;
+        const glm::dvec3 B = (e2 * d1.x - e1 * d2.x) / det;
+        if (!std::isfinite(T.x + T.y + T.z + B.x + B.y + B.z)) continue;
+        for (uint32_t i : {i0, i1, i2}) {
+            tan[i] += T;
+            bit[i] += B;
+        }
+    }
+    std::vector<glm::vec4> out(n, glm::vec4(0.0f));
+    for (size_t v = 0; v < n; ++v) {
+        glm::dvec3 N = normals.empty() ? face[v] : glm::dvec3(normals[v]);
+        const double nl = glm::length(N);
+        if (!(nl > 0.0)) continue;
+        N /= nl;
+        glm::dvec3 T = tan[v] - N * glm::dot(N, tan[v]);
+        const double tl = glm::length(T);
+        if (!(tl > 1e-20) || !std::isfinite(tl)) continue;
+        T /= tl;
+        const double w = glm::dot(glm::cross(N, T), bit[v]) < 0.0 ? -1.0 : 1.0;
+        out[v] = glm::vec4(glm::vec3(T), float(w));
+    }
+    return out;
 }
 
 } // namespace drt::gltf

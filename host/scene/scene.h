@@ -15,6 +15,8 @@ namespace drt {
 
 // Marks a primitive, light or camera that does not move.
 inline constexpr uint32_t STATIC = 0xffffffffu;
+// Marks an absent index (a texture slot without a texture, a triangle without attributes).
+inline constexpr uint32_t NO_INDEX = 0xffffffffu;
 
 // How a moving node carries its geometry over the shutter: relative[k] = world(times[k]) *
 // inverse(world(shutter_open)), so geometry stored as posed at shutter_open reaches its pose
@@ -27,8 +29,21 @@ struct MotionTrack {
     std::vector<glm::mat4> relative; // one per time
 };
 
+// A material's use of a texture (glTF 2.0 spec 3.9.3 textureInfo, KHR_texture_transform):
+// Scene::textures[texture] read at TEXCOORD_<texcoord> mapped by transform, the 2x3 affine
+// matrix T * R * S of the extension (column-major: uv' = transform * (u, v, 1)).
+struct TextureSlot {
+    uint32_t texture = NO_INDEX;
+    uint32_t texcoord = 0;     // 0 or 1
+    glm::mat3x2 transform{1.0f};
+    bool used() const { return texture != NO_INDEX; }
+};
+
+enum class AlphaMode { Opaque, Mask, Blend };
+
 struct Material {
     glm::vec3 base_color{0.8f};
+    float alpha = 1.0f; // baseColorFactor's alpha
     float metallic = 0.0f;
     float roughness = 1.0f;
     float transmission = 0.0f;
@@ -36,17 +51,62 @@ struct Material {
     glm::vec3 emission{0.0f}; // emissiveFactor x emissiveStrength, W/(m^2 sr)
     bool double_sided = false;
     std::string name;
+    // Textures (docs/conventions.md, "Textures"): each multiplies its factor above.
+    TextureSlot base_color_texture; // sRGB rgb, linear alpha
+    TextureSlot metallic_roughness_texture; // B metal, G roughness
+    TextureSlot emissive_texture;   // sRGB
+    TextureSlot normal_texture;     // tangent space
+    float normal_scale = 1.0f;
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha_cutoff = 0.5f;
+
+    bool textured() const {
+        return base_color_texture.used() || metallic_roughness_texture.used() ||
+               emissive_texture.used() || normal_texture.used();
+    }
 
     bool emits() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
+};
+
+// The vertex attributes of a triangle beyond position and normal, for textures: TEXCOORD_0 and
+// _1 (zero when absent), COLOR_0 (linear RGBA, 1 when absent), and the world-space TANGENT
+// (xyz unit, w = handedness +-1; generated from the UVs when the file has none, meshes.cpp).
+struct TriangleAttributes {
+    glm::vec2 uv[2][3]{};
+    glm::vec4 color[3]{glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f)};
+    glm::vec4 tangent[3]{};
 };
 
 struct Triangle {
     glm::vec3 p[3]; // world space
     glm::vec3 n[3]; // world-space unit shading normals (the face normal when absent)
     bool has_normals = false;
+    uint32_t attributes = NO_INDEX; // index into Scene::attributes
     uint32_t material = 0;    // index into Scene::materials
     uint32_t node = 0;        // the glTF node that owns it
     uint32_t motion = STATIC; // index into Scene::motions
+};
+
+// A decoded image: 8-bit RGBA, row 0 at the top (glTF's UV (0, 0) is its first texel).
+struct Image8 {
+    std::string name; // for messages and `drt info`: the image's name, else its URI, else index
+    uint32_t width = 0;
+    uint32_t height = 0;
+    std::vector<uint8_t> rgba;
+    bool ok() const { return width > 0 && !rgba.empty(); }
+};
+
+// Sampler wrap modes and filters as glTF's numbers (spec 5.26, sampler).
+inline constexpr int WRAP_REPEAT = 10497, WRAP_CLAMP = 33071, WRAP_MIRROR = 33648;
+inline constexpr int FILTER_NEAREST = 9728, FILTER_LINEAR = 9729;
+
+// A glTF texture: an image and how it is sampled.
+struct Texture {
+    uint32_t image = 0; // index into Scene::images
+    int wrap_s = WRAP_REPEAT;
+    int wrap_t = WRAP_REPEAT;
+    bool nearest = false; // magFilter NEAREST; otherwise bilinear
+    std::string name;
 };
 
 struct Sphere {
@@ -88,6 +148,7 @@ struct Camera {
 
 struct Scene {
     std::vector<Triangle> triangles;
+    std::vector<TriangleAttributes> attributes; // of the triangles that have any
     std::vector<Sphere> spheres;
     std::vector<Material> materials; // materials[0] is always drt's default (diffuse grey 0.8)
     std::vector<PunctualLight> punctual_lights;
@@ -98,6 +159,9 @@ struct Scene {
     uint32_t animated_nodes = 0;           // nodes moved by them
     std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f};
+    std::vector<Image8> images;     // glTF's images, in its order (a failed one is empty)
+    std::vector<Texture> textures;  // glTF's textures, in its order
+    bool occlusion_textures = false; // some material has one (ignored: drt traces occlusion)
     std::vector<std::string> warnings; // ignored features etc., shown as one line by the CLI
 
     // World bounds of all geometry (lo > hi when there is none).

@@ -1,0 +1,22 @@
+// textures.h — the texture tables of shaders/textures.glsl: every image a material uses, its
+// texels packed back to back; each glTF texture's place and sampler; each material's slots;
+// each triangle's vertex attributes (UVs, COLOR_0, tangents). Empty when nothing needs them.
+#pragma once
+
+#include "layout.h"
+#include "scene/scene.h"
+
+#include <vector>
+
+namespace drt {
+
+struct TextureTable {
+    std::vector<gpu::TextureInfo> textures;           // by glTF texture
+    std::vector<uint32_t> texels;                     // RGBA8, R in the low byte
+    std::vector<gpu::MaterialTextures> materials;     // by material, or empty
+    std::vector<gpu::TriangleAttributes> attributes;  // by triangle, or empty
+};
+
+TextureTable pack_textures(const Scene& scene);
+
+} // namespace drt
