@@ -23,23 +23,29 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
         if (m.transmission > 0.0f) f |= gpu::FEATURE_GLASS;
         if (m.transmission < 1.0f && m.metallic > 0.0f) f |= gpu::FEATURE_METAL;
     };
-    for (const gpu::Triangle& t : flat.triangles) {
-        uses(t.material);
-        // Normal maps and alpha tests only where a triangle's material has them (spheres have
-        // no texture coordinates: their textures are ignored).
-        const gpu::Material& m = flat.materials[t.material];
+    // Textures, normal maps and alpha tests only where a triangle's material has them (drt's
+    // spheres have no texture coordinates: their textures are ignored).
+    const bool attributes = !flat.attributes.empty() && !flat.material_textures.empty();
+    for (size_t i = 0; i < flat.triangles.size(); ++i) {
+        const uint32_t material = flat.triangles[i].material;
+        uses(material);
+        const gpu::Material& m = flat.materials[material];
         if (m.flags & (gpu::MATERIAL_ALPHA_MASK | gpu::MATERIAL_ALPHA_BLEND)) f |= gpu::FEATURE_ALPHA;
-        if (!flat.material_textures.empty() && !flat.attributes.empty() &&
-            flat.material_textures[t.material].normal.texture != gpu::NONE)
-            f |= gpu::FEATURE_NORMAL_MAPS;
+        if (!attributes) continue;
+        const gpu::MaterialTextures& t = flat.material_textures[material];
+        if (t.normal.texture != gpu::NONE) f |= gpu::FEATURE_NORMAL_MAPS;
+        const gpu::TriangleAttributes& a = flat.attributes[i];
+        const glm::vec4 white(1.0f);
+        if (t.base_color.texture != gpu::NONE || t.metallic_roughness.texture != gpu::NONE ||
+            t.emissive.texture != gpu::NONE || a.color0 != white || a.color1 != white ||
+            a.color2 != white)
+            f |= gpu::FEATURE_TEXTURES;
     }
     for (const gpu::Sphere& s : flat.spheres) uses(s.material);
     if (!flat.spheres.empty()) f |= gpu::FEATURE_SPHERES;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;
     if (!flat.punctual.empty()) f |= gpu::FEATURE_PUNCTUAL_LIGHTS;
     if (!flat.normals.empty()) f |= gpu::FEATURE_SHADING_NORMALS;
-    // UVs, vertex colours and the textures they reach: the attributes exist only for that.
-    if (!flat.attributes.empty()) f |= gpu::FEATURE_TEXTURES;
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;
     if (!flat.tracks.empty() && globals.shutter_close > globals.shutter_open)
         f |= gpu::FEATURE_MOTION;

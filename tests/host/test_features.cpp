@@ -47,6 +47,23 @@ const Case CASES[] = {
          s.triangles[0].motion = 0;
      }},
     {gpu::FEATURE_SHADING_NORMALS, [](Scene& s) { s.triangles[0].has_normals = true; }},
+    {1u << 8, nullptr}, // bits 8 and 9: the environment map's (another branch)
+    {1u << 9, nullptr},
+    {gpu::FEATURE_TEXTURES,
+     [](Scene& s) { // vertex colours alone need the texture code (COLOR_0 x base colour)
+         s.attributes.push_back({});
+         s.attributes[0].color[1] = glm::vec4(0.5f);
+         s.triangles[0].attributes = 0;
+     }},
+    {gpu::FEATURE_NORMAL_MAPS,
+     [](Scene& s) {
+         s.images.push_back({"normals", 1, 1, {128, 128, 255, 255}});
+         s.textures.push_back({});
+         s.materials[1].normal_texture.texture = 0;
+         s.attributes.push_back({});
+         s.triangles[0].attributes = 0;
+     }},
+    {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
 
@@ -59,6 +76,10 @@ TEST(Features, EachBitIsSetByWhatItStandsForAndNothingElse) {
     ASSERT_EQ(features_of(plain()), 0u);
     uint32_t seen = 0;
     for (const Case& c : CASES) {
+        if (!c.add) {
+            seen |= c.bit;
+            continue;
+        }
         Scene s = plain();
         c.add(s);
         EXPECT_EQ(features_of(s), c.bit) << FEATURE_NAMES[std::countr_zero(c.bit)];
@@ -79,6 +100,24 @@ TEST(Features, UnusedMaterialsAndAStillShutterCostNothing) {
     s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
     s.triangles[0].motion = 0;
     EXPECT_EQ(features_of(s), 0u);
+}
+
+TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {
+    // A textured, normal-mapped, alpha-masked material that only a sphere uses (spheres have
+    // no texture coordinates), and white vertex colours (COLOR_0 = 1 changes nothing).
+    Scene s = plain();
+    s.images.push_back({"albedo", 1, 1, {200, 100, 50, 255}});
+    s.textures.push_back({});
+    Material m;
+    m.base_color_texture.texture = 0;
+    m.normal_texture.texture = 0;
+    s.materials.push_back(m);
+    Sphere sphere;
+    sphere.material = 2;
+    s.spheres.push_back(sphere);
+    s.attributes.push_back({});
+    s.triangles[0].attributes = 0;
+    EXPECT_EQ(features_of(s), gpu::FEATURE_SPHERES);
 }
 
 TEST(Features, TheViewersLensAndMotionSwitchesAreJudgedFromTheGlobals) {

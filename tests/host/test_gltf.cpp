@@ -155,10 +155,15 @@ TEST(GltfSamples, BoxZUpMatrixIsApplied) {
 }
 
 TEST(GltfSamples, IgnoredFeaturesAreWarned) {
-    EXPECT_TRUE(has_warning(load("valid/BoxTextured.gltf"), "textures (1) ignored"));
+    // Textures and vertex colours are read (test_textures.cpp): no warning.
+    const Scene textured = load("valid/BoxTextured.gltf");
+    EXPECT_TRUE(textured.warnings.empty()) << textured.warnings[0];
+    ASSERT_EQ(textured.images.size(), 1u);
+    EXPECT_TRUE(textured.images[0].ok());
+    EXPECT_TRUE(textured.materials[1].base_color_texture.used());
     EXPECT_TRUE(has_warning(load("valid/SimpleSkin.gltf"), "skins (1) ignored"));
     EXPECT_TRUE(has_warning(load("valid/SimpleMorph.gltf"), "morph targets ignored"));
-    EXPECT_TRUE(has_warning(load("valid/BoxVertexColors.gltf"), "vertex colours ignored"));
+    EXPECT_FALSE(has_warning(load("valid/BoxVertexColors.gltf"), "vertex colours"));
     EXPECT_TRUE(has_warning(load("valid/Cameras.gltf"), "orthographic cameras (1) ignored"));
     EXPECT_TRUE(load("valid/Box.gltf").warnings.empty());
 }
@@ -393,7 +398,8 @@ TEST(GltfMaterials, FileMaterialsFollowGltfDefaultsAndExtensions) {
     EXPECT_EQ(s.triangles[0].material, 0u); // no material: drt's default
     EXPECT_EQ(s.triangles[1].material, 2u); // file material 1
     EXPECT_TRUE(has_warning(s, "extension EXT_drt_test_unknown ignored"));
-    EXPECT_TRUE(has_warning(s, "alpha modes ignored"));
+    EXPECT_EQ(matte.alpha_mode, drt::AlphaMode::Blend); // stochastic transparency
+    EXPECT_FALSE(has_warning(s, "alpha"));
     EXPECT_FALSE(has_warning(s, "KHR_materials"));
 }
 

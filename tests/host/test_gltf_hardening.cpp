@@ -931,19 +931,25 @@ TEST(GltfWork, BuffersTogetherHaveTheFileLimit) {
                                "drt's limit of 1024 MiB");
 }
 
-TEST(GltfWork, ImageFilesAreNotRead) {
-    // drt ignores textures: 1000 images naming a FIFO (which a read would block on) load.
+TEST(GltfWork, ImageFilesThatAreNotRegularFilesAreNotOpened) {
+    // 1000 images naming a FIFO (which a read would block on) load at once: files.cpp refuses
+    // what is not a regular file before opening it, and the one texture a material uses is
+    // one warning, its material falling back to its factors.
     const fs::path dir = drt::test::temp_dir("images");
     fs::remove(dir / "texture.png");
     ASSERT_EQ(::mkfifo((dir / "texture.png").c_str(), 0600), 0);
     json doc = {{"asset", {{"version", "2.0"}}}, {"images", json::array()}};
     for (int i = 0; i < 1000; ++i)
         doc["images"].push_back({{"uri", "texture.png"}});
+    doc["textures"] = {{{"source", 0}}};
+    doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     const std::string path = (dir / "textured.gltf").string();
     std::ofstream(path) << doc.dump();
     const Scene s = drt::load_gltf(path);
     ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_EQ(s.warnings[0], "images (1000) ignored");
+    EXPECT_EQ(s.warnings[0],
+              "image \"texture.png\" cannot be read; its materials use their factors");
+    EXPECT_FALSE(s.materials[1].base_color_texture.used());
 }
 
 TEST(GltfWork, ManyScenesCostTheirListsNotScenesTimesNodes) {

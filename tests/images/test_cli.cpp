@@ -89,12 +89,12 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
-    std::string out = scratch("textured.exr");
-    CliRun r = drt("render " + data + "valid/BoxTextured.gltf --spp 1 --width 8 --out " + out);
+    std::string out = scratch("skinned.exr");
+    CliRun r = drt("render " + data + "valid/SimpleSkin.gltf --spp 1 --width 8 --out " + out);
     EXPECT_EQ(r.code, 0);
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("drt: warning:"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("textur"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("skin"), std::string::npos) << r.err;
 }
 
 class InvalidSample : public ::testing::TestWithParam<std::string> {};
