@@ -84,7 +84,25 @@ struct FresnelResult {
     float pad1;
 };
 
+// textures.comp: kind 0 samples texture `texture` at uv (srgb: decoded), kind 1 wraps texel
+// index i of a row of n texels under wrap mode `mode`.
+struct TextureCase {
+    vec4 uv; // xy
+    uint kind;
+    uint texture;
+    uint srgb;
+    int i;
+    int n;
+    uint mode;
+    uint pad0;
+    uint pad1;
+};
+struct TextureResult {
+    vec4 value; // kind 0: the sample; kind 1: x the wrapped index
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(TextureCase) == 48);
 static_assert(sizeof(IntersectCase) == 96);
 static_assert(sizeof(TraverseResult) == 32);
 } // namespace drt::gpu
