@@ -72,6 +72,39 @@ int run_render(const Options& o) {
     return 0;
 }
 
+// Each texture a material uses: its image's size and the materials' slots that use it; and,
+// once, that occlusion textures are not used (the path tracer traces occlusion itself).
+static void print_textures(const Scene& scene, const FlatScene& flat) {
+    std::vector<std::string> users(scene.textures.size());
+    for (const Material& m : scene.materials) {
+        const std::string name = m.name.empty() ? "(unnamed)" : m.name;
+        const std::pair<const TextureSlot*, const char*> slots[] = {
+            {&m.base_color_texture, "baseColor"},
+            {&m.metallic_roughness_texture, "metallicRoughness"},
+            {&m.emissive_texture, "emissive"},
+            {&m.normal_texture, "normal"}};
+        for (const auto& [slot, what] : slots)
+            if (slot->used()) users[slot->texture] += " " + name + "." + what;
+    }
+    size_t used = 0;
+    for (const std::string& u : users) used += !u.empty();
+    std::printf("textures     %zu used, %zu texels (%zu KiB)\n", used, flat.texels.size(),
+                flat.texels.size() * 4 / 1024);
+    for (size_t i = 0; i < scene.textures.size(); ++i) {
+        if (users[i].empty()) continue;
+        const Texture& t = scene.textures[i];
+        const Image8& im = scene.images[t.image];
+        auto wrap = [](int w) {
+            return w == WRAP_CLAMP ? "clamp" : w == WRAP_MIRROR ? "mirror" : "repeat";
+        };
+        std::printf("  texture %zu  %s %u x %u, %s, wrap %s/%s, used by%s\n", i, im.name.c_str(),
+                    im.width, im.height, t.nearest ? "nearest" : "bilinear", wrap(t.wrap_s),
+                    wrap(t.wrap_t), users[i].c_str());
+    }
+    if (scene.occlusion_textures)
+        std::printf("  occlusionTexture not used: the path tracer traces occlusion itself\n");
+}
+
 int run_info(const Options& o) {
     Scene scene = load_scene(o);
     FlatScene flat = flatten(scene);
@@ -99,6 +132,7 @@ int run_info(const Options& o) {
     std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
                 scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,
                 scene.bounds_hi.z);
+    print_textures(scene, flat);
     std::printf("features     %s\n", feature_list(features).c_str());
     std::printf("bvh          %zu nodes, depth %u, SAH cost %.3f, built in %.3f s\n",
                 flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds);

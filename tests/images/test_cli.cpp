@@ -177,5 +177,30 @@ TEST(Cli, InfoDescribesTheScene) {
     EXPECT_EQ(r.code, 0) << r.err;
 }
 
+TEST(Cli, InfoListsTexturesAndSaysOnceThatOcclusionIsNotUsed) {
+    // BoxTextured (data URIs only) with an occlusionTexture added: no warning, and drt info
+    // lists the texture, its size and user, and the occlusion note.
+    std::ifstream in(data + "valid/BoxTextured.gltf");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string gltf = text.str();
+    const size_t at = gltf.find("\"pbrMetallicRoughness\"");
+    ASSERT_NE(at, std::string::npos);
+    gltf.insert(at, "\"occlusionTexture\": {\"index\": 0}, ");
+    const std::string path = scratch("occluded.gltf");
+    std::ofstream(path) << gltf;
+    const std::string out = scratch("info.txt"), err = scratch("info_err.txt");
+    const int status = std::system(
+        (std::string(DRT_BINARY) + " info " + path + " >" + out + " 2>" + err).c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : 128, 0);
+    std::stringstream o, e;
+    o << std::ifstream(out).rdbuf();
+    e << std::ifstream(err).rdbuf();
+    EXPECT_EQ(e.str(), "");
+    for (const char* want : {"textures     1 used", "211 x 211, bilinear", "used by",
+                             ".baseColor", "occlusionTexture not used", "features"})
+        EXPECT_NE(o.str().find(want), std::string::npos) << want << " missing in " << o.str();
+}
+
 } // namespace
 } // namespace drt::test
