@@ -33,17 +33,33 @@ inline void check_scene(const Scene& s) {
         for (int k = 0; k < 3; ++k)
             if (!finite3(t.p[k]) || !finite3(t.n[k])) broken("triangle not finite");
         if (t.material >= s.materials.size()) broken("triangle material out of range");
+        if (t.attributes != NO_INDEX && t.attributes >= s.attributes.size())
+            broken("triangle attributes out of range");
         check_motion(s, t.motion);
     }
+    for (const TriangleAttributes& a : s.attributes)
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(a.tangent[k].x + a.tangent[k].y + a.tangent[k].z + a.tangent[k].w))
+                broken("tangent not finite");
+    for (const Image8& im : s.images)
+        if (im.rgba.size() != size_t(im.width) * im.height * 4) broken("image size");
+    for (const Texture& t : s.textures)
+        if (t.image != NO_INDEX && t.image >= s.images.size()) broken("texture image out of range");
     for (const Sphere& sp : s.spheres) {
         if (!finite3(sp.center) || !std::isfinite(sp.radius) || sp.radius < 0.0f)
             broken("sphere not finite");
         if (sp.material >= s.materials.size()) broken("sphere material out of range");
         check_motion(s, sp.motion);
     }
-    for (const Material& m : s.materials)
+    for (const Material& m : s.materials) {
         if (!finite3(m.base_color) || !finite3(m.emission) || !std::isfinite(m.ior))
             broken("material not finite");
+        for (const TextureSlot* t : {&m.base_color_texture, &m.metallic_roughness_texture,
+                                     &m.emissive_texture, &m.normal_texture})
+            if (t->used() && (t->texture >= s.textures.size() ||
+                              !s.images[s.textures[t->texture].image].ok()))
+                broken("material texture without an image");
+    }
     for (const PunctualLight& l : s.punctual_lights) {
         if (!finite3(l.position) || !finite3(l.direction) || !finite3(l.intensity))
             broken("light not finite");
@@ -75,6 +91,11 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
     for (uint32_t p : f.prim_index)
         if (p >= f.prim_index.size()) broken("BVH primitive index out of range");
     if (f.nodes.empty()) broken("BVH without a root");
+    for (const gpu::TextureInfo& t : f.textures)
+        if (uint64_t(t.offset) + uint64_t(t.width) * t.height > f.texels.size())
+            broken("texture outside the texels");
+    if (!f.attributes.empty() && f.attributes.size() != f.triangles.size())
+        broken("attributes not by triangle");
 }
 
 // A loader error must be one line (the CLI prints it as one).
