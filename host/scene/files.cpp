@@ -68,10 +68,16 @@ std::string expand_path(const std::string& path, void*) {
 
 bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                void* user) {
-    const FileAccess& access = *static_cast<const FileAccess*>(user);
+    FileAccess& access = *static_cast<FileAccess*>(user);
     std::optional<fs::path> p = inside(access, path);
     uint64_t size = 0;
     std::string why = p ? refuse(*p, size) : "outside the scene's folder";
+    // Images may name one large file a thousand times, and tinygltf reads it for each: all the
+    // reads of a scene together are bounded.
+    if (why.empty() && access.bytes_read + size > limits::kMaxReadBytes)
+        why = "would take the files read for this scene over drt's limit of " +
+              mib(limits::kMaxReadBytes);
+    if (why.empty()) access.bytes_read += size;
     if (why.empty()) {
         std::ifstream f(*p, std::ios::binary);
         out->resize(size_t(size));

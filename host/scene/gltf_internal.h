@@ -84,6 +84,7 @@ inline bool all_finite(const glm::vec3& v) {
 struct FileAccess {
     std::filesystem::path folder;
     bool allowed = false;
+    uint64_t bytes_read = 0; // by the callbacks so far, against limits::kMaxReadBytes
 };
 // The scene file's bytes, at most limits::kMaxFileBytes.
 std::vector<unsigned char> read_scene_file(const std::string& path);

@@ -17,6 +17,10 @@ namespace drt::limits {
 // 300 MB of vertex data, so 1 GiB leaves room for the textures drt ignores.
 inline constexpr uint64_t kMaxFileBytes = 1ull << 30;
 
+// Every file a scene's buffers and images name, read through drt's callbacks, together: images
+// may name one large file many times and tinygltf reads it once for each.
+inline constexpr uint64_t kMaxReadBytes = 2 * kMaxFileBytes;
+
 // tinygltf keeps every buffer in memory, each as large as its byteLength (checked against its
 // data), and buffers may name the same file again: their byteLengths together are bounded as
 // one file is.

@@ -265,3 +265,29 @@ TEST(GltfTextures, PackedTexelsAndSlotsFollowTheScene) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(GltfTextures, TheTexturedTestSceneLoadsEveryImageWithoutWarnings) {
+    // tests/data/textured (make.py): external PNGs, generated tangents, KHR_texture_transform,
+    // MASK, an emissive texture.
+    const Scene s = drt::load_gltf(std::string(DRT_TEST_DATA) + "/textured/textured.gltf");
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+    ASSERT_EQ(s.images.size(), 8u);
+    for (const drt::Image8& im : s.images) EXPECT_TRUE(im.ok()) << im.name;
+    // Every textured triangle has a unit tangent orthogonal to its normals (generated).
+    size_t tangents = 0;
+    for (const drt::Triangle& t : s.triangles) {
+        if (t.attributes == drt::NO_INDEX || !s.materials[t.material].normal_texture.used()) continue;
+        const drt::TriangleAttributes& a = s.attributes[t.attributes];
+        for (int k = 0; k < 3; ++k) {
+            if (a.tangent[k] == glm::vec4(0.0f)) continue; // a pole: no UV direction there
+            EXPECT_NEAR(glm::length(glm::vec3(a.tangent[k])), 1.0f, 1e-5f);
+            EXPECT_NEAR(glm::dot(glm::vec3(a.tangent[k]), t.n[k]), 0.0f, 1e-4f);
+            ++tangents;
+        }
+    }
+    EXPECT_GT(tangents, 1000u);
+}
+
+} // namespace
