@@ -65,6 +65,8 @@ struct Quad {
     glm::vec2 uv[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     bool tangents = false;
     glm::vec4 tangent{1, 0, 0, 1};
+    bool uv1 = false; // TEXCOORD_1 as well, uv1[k] at the corners
+    glm::vec2 uv1_at[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     bool colors = false;
     glm::vec4 color[4] = {glm::vec4(1), glm::vec4(1), glm::vec4(1), glm::vec4(1)};
 };
@@ -109,11 +111,12 @@ inline json quads_gltf(const std::vector<Quad>& quads) {
         const Quad& Q = quads[q];
         glm::vec3 p[4] = {Q.corner, Q.corner + Q.a, Q.corner + Q.a + Q.b, Q.corner + Q.b};
         glm::vec3 n = glm::normalize(glm::cross(Q.a, Q.b));
-        std::vector<float> pos, nor, uv, tan, col;
+        std::vector<float> pos, nor, uv, uv1, tan, col;
         for (int k = 0; k < 4; ++k) {
             pos.insert(pos.end(), {p[k].x, p[k].y, p[k].z});
             nor.insert(nor.end(), {n.x, n.y, n.z});
             uv.insert(uv.end(), {Q.uv[k].x, Q.uv[k].y});
+            uv1.insert(uv1.end(), {Q.uv1_at[k].x, Q.uv1_at[k].y});
             tan.insert(tan.end(), {Q.tangent.x, Q.tangent.y, Q.tangent.z, Q.tangent.w});
             col.insert(col.end(), {Q.color[k].x, Q.color[k].y, Q.color[k].z, Q.color[k].w});
         }
@@ -121,6 +124,7 @@ inline json quads_gltf(const std::vector<Quad>& quads) {
                            {"NORMAL", accessor(nor, 3, "VEC3")},
                            {"TEXCOORD_0", accessor(uv, 2, "VEC2")}};
         if (Q.tangents) attributes["TANGENT"] = accessor(tan, 4, "VEC4");
+        if (Q.uv1) attributes["TEXCOORD_1"] = accessor(uv1, 2, "VEC2");
         if (Q.colors) attributes["COLOR_0"] = accessor(col, 4, "VEC4");
         const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
         int iv = view(idx, sizeof(idx));

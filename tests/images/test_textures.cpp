@@ -52,10 +52,9 @@ std::vector<uint8_t> test_image(uint8_t (*alpha)(uint32_t x, uint32_t y)) {
 uint8_t opaque(uint32_t, uint32_t) { return 255; }
 uint8_t checker(uint32_t x, uint32_t y) { return (x + y) % 2 ? 255 : 0; }
 
-// A quad in z = -1 filling a 90-degree... a view of tan(yfov / 2) = 0.5 from the origin, its
-// image upright, emissive through an 8 x 8 nearest-filtered texture.
-json emissive_quad(const std::vector<uint8_t>& image) {
-    Quad q;
+// A quad in z = -1 filling a view of tan(yfov / 2) = 0.5 from the origin, its image upright,
+// emissive through an 8 x 8 nearest-filtered texture.
+json emissive_quad(const std::vector<uint8_t>& image, Quad q = {}) {
     q.corner = glm::vec3(-0.5f, -0.5f, -1.0f);
     q.a = glm::vec3(1, 0, 0);
     q.b = glm::vec3(0, 1, 0);
@@ -94,6 +93,75 @@ TEST(TexturedImages, EmissiveTexturedQuadSeenDirectlyIsTheTextureTimesItsFactor)
                 EXPECT_TRUE(near_rel(pixel(im, x, y)[c], want, 1e-5f))
                     << x << "," << y << " channel " << c << ": " << pixel(im, x, y)[c] << " vs " << want;
             }
+}
+
+TEST(TexturedImages, TexCoord1ThroughATextureTransformPicksItsTexels) {
+    // TEXCOORD_1 is TEXCOORD_0 mirrored in u; the slot reads it (the extension's texCoord
+    // overriding the textureInfo's 0) through offset (0.5, 0), scale (0.5, 1): u' = 0.5 (1 - u)
+    // + 0.5, so pixel x (u in [x, x + 1) / 8) shows texel 7 - x / 2 of its row, exactly.
+    const std::vector<uint8_t> image = test_image(opaque);
+    Quad q;
+    q.uv1 = true;
+    q.uv1_at[0] = {1, 1}, q.uv1_at[1] = {0, 1}, q.uv1_at[2] = {0, 0}, q.uv1_at[3] = {1, 0};
+    json doc = emissive_quad(image, q);
+    doc["extensionsUsed"].push_back("KHR_texture_transform");
+    doc["materials"][0]["emissiveTexture"]["extensions"] = {
+        {"KHR_texture_transform", {{"offset", {0.5, 0.0}}, {"scale", {0.5, 1.0}}, {"texCoord", 1}}}};
+    Scene s = load_doc(doc);
+    ASSERT_TRUE(s.warnings.empty()) << s.warnings[0];
+    s.camera = camera_at(glm::vec3(0), 2.0f * std::atan(0.5f));
+    const Image im = render(s, tiny(8, 4, 0));
+    const glm::vec3 factor(1.0f, 2.0f, 0.5f);
+    for (uint32_t y = 0; y < 8; ++y)
+        for (uint32_t x = 0; x < 8; ++x) {
+            const uint32_t tx = 7 - x / 2;
+            for (int c = 0; c < 3; ++c) {
+                const float want = srgb_to_linear(image[4 * (y * 8 + tx) + size_t(c)] / 255.0f) * factor[c];
+                EXPECT_TRUE(near_rel(pixel(im, x, y)[c], want, 1e-5f)) << x << "," << y;
+            }
+        }
+}
+
+TEST(TexturedImages, NextEventEstimationOfATexturedMaskedEmitterIsUnbiased) {
+    // A floor lit by a large emitter above it whose emissive texture is far from uniform and
+    // whose MASK alpha (the base colour texture's) cuts half of it away. BSDF sampling alone
+    // (--light-samples 0) sees the emitter only where rays reach it; next-event estimation
+    // picks points by the factor's power and must weigh each by the texture and the coverage
+    // there. Both are unbiased, so the floor's means agree within their noise.
+    const std::vector<uint8_t> image = test_image(checker);
+    Quad floor;
+    floor.corner = glm::vec3(-2, 0, 2);
+    floor.a = glm::vec3(4, 0, 0);
+    floor.b = glm::vec3(0, 0, -4);
+    Quad light;
+    light.corner = glm::vec3(-1, 1, -1); // facing down: a x b = -Y
+    light.a = glm::vec3(2, 0, 0);
+    light.b = glm::vec3(0, 0, 2);
+    json doc = quads_gltf({floor, light});
+    doc["images"] = {{{"uri", png_data_uri(8, 8, image)}}};
+    doc["samplers"] = {{{"magFilter", 9728}}};
+    doc["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"] = {0.5, 0.5, 0.5, 1.0};
+    json& m = doc["materials"][1];
+    m["pbrMetallicRoughness"]["baseColorFactor"] = {0.0, 0.0, 0.0, 1.0};
+    m["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    m["emissiveTexture"] = {{"index", 0}};
+    m["emissiveFactor"] = {1.0, 1.0, 1.0};
+    m["alphaMode"] = "MASK";
+    Scene s = load_doc(doc);
+    s.camera = camera_down(glm::vec3(0, 0.9f, 0), 1.6f);
+    RenderSettings rs = tiny(24, 32, 1);
+    double mean[2], se[2];
+    for (uint32_t ls : {0u, 1u}) {
+        rs.light_samples = ls;
+        // The image mean and its standard error over 6 seeds.
+        SeedStats st = seed_stats(s, rs, 6, 10);
+        mean[ls] = st.image_mean;
+        se[ls] = st.standard_error;
+    }
+    EXPECT_GT(mean[1], 0.01);
+    EXPECT_NEAR(mean[0], mean[1], 4.0 * std::sqrt(se[0] * se[0] + se[1] * se[1]) + 1e-3 * mean[1])
+        << "BSDF only " << mean[0] << " +- " << se[0] << ", NEE " << mean[1] << " +- " << se[1];
 }
 
 TEST(TexturedImages, MaskedEmissiveQuadShowsTheBackgroundThroughItsHoles) {
