@@ -135,11 +135,14 @@ TextureSlot texture_slot(const Model& m, const Scene& scene, const tinygltf::Tex
     if (t.image == NO_INDEX || !scene.images[t.image].ok()) return slot;
     slot.texture = uint32_t(info.index);
     slot.texcoord = uint32_t(texcoord);
-    // KHR_texture_transform's GLSL, literally: uv' = T * R * S * (u, v, 1) with the column-major
-    // R = mat3(cos, sin, 0, -sin, cos, 0, 0, 0, 1); here as a column-major 3x2 matrix.
+    // KHR_texture_transform: uv' = T R S (u, v, 1), R taking (u, v) to (cos u + sin v,
+    // -sin u + cos v). The extension's GLSL writes R as mat3(cos, sin, 0, -sin, cos, 0, ...),
+    // which GLSL's column-major reading would turn the other way; its worked example (offset
+    // [0, 1], rotation pi/2, scale 0.5: "the lower left quadrant of the source image") and the
+    // implementations agree on this direction. As a column-major 3x2 matrix:
     const float c = std::cos(rotation), s = std::sin(rotation);
-    slot.transform = glm::mat3x2(glm::vec2(c * scale.x, s * scale.x),
-                                 glm::vec2(-s * scale.y, c * scale.y), offset);
+    slot.transform = glm::mat3x2(glm::vec2(c * scale.x, -s * scale.x),
+                                 glm::vec2(s * scale.y, c * scale.y), offset);
     return slot;
 }
 

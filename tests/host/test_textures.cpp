@@ -190,12 +190,28 @@ TEST(GltfTextures, SamplerAndTextureTransformBecomeTheSlot) {
     EXPECT_TRUE(s.textures[0].nearest);
     const drt::TextureSlot& slot = s.materials[1].base_color_texture;
     EXPECT_EQ(slot.texcoord, 1u);
-    // The extension's T R S with R = mat3(cos, sin, 0, -sin, cos, 0, 0, 0, 1) at 90 degrees:
-    // (u, v) -> (-3 v + 0.25, 2 u + 0.5).
+    // T R S at 90 degrees, R: (u, v) -> (v, -u): (u, v) -> (3 v + 0.25, -2 u + 0.5).
     const glm::vec2 uv(0.1f, 0.2f);
     const glm::vec2 got = slot.transform * glm::vec3(uv, 1.0f);
-    EXPECT_NEAR(got.x, -3.0f * 0.2f + 0.25f, 1e-6f);
-    EXPECT_NEAR(got.y, 2.0f * 0.1f + 0.5f, 1e-6f);
+    EXPECT_NEAR(got.x, 3.0f * 0.2f + 0.25f, 1e-6f);
+    EXPECT_NEAR(got.y, -2.0f * 0.1f + 0.5f, 1e-6f);
+}
+
+TEST(GltfTextures, TextureTransformFollowsTheExtensionsExample) {
+    // KHR_texture_transform's README: offset [0, 1], rotation pi/2, scale [0.5, 0.5] "utilizes
+    // only the lower left quadrant of the source image, rotated clockwise 90 degrees".
+    json doc = textured_quad({{"uri", drt::test::png_data_uri(2, 2, kPixels)}});
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        {"KHR_texture_transform",
+         {{"offset", {0.0, 1.0}}, {"rotation", 1.57079632679}, {"scale", {0.5, 0.5}}}}};
+    const glm::mat3x2 t = load_doc(doc).materials[1].base_color_texture.transform;
+    auto at = [&](float u, float v) { return t * glm::vec3(u, v, 1.0f); };
+    const glm::vec2 corners[4][2] = {{{0, 0}, {0, 1}}, {{1, 0}, {0, 0.5f}},
+                                     {{0, 1}, {0.5f, 1}}, {{1, 1}, {0.5f, 0.5f}}};
+    for (const auto& [from, to] : corners) {
+        EXPECT_NEAR(at(from.x, from.y).x, to.x, 1e-6f) << from.x << "," << from.y;
+        EXPECT_NEAR(at(from.x, from.y).y, to.y, 1e-6f) << from.x << "," << from.y;
+    }
 }
 
 TEST(GltfTextures, GeneratedTangentOfAnUprightQuadIsAlongUWithHandednessOne) {
