@@ -7,9 +7,11 @@
 
 namespace drt {
 
+// Bits 8 and 9 belong to the environment map (another branch); they are never set here.
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
-    "spheres", "area-lights", "punctual-lights", "metal",
-    "glass",   "thin-lens",   "motion",          "shading-normals"};
+    "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
+    "motion",  "shading-normals", "bit-8",       "bit-9",    "textures",    "normal-maps",
+    "alpha"};
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -21,7 +23,24 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
         if (m.transmission > 0.0f) f |= gpu::FEATURE_GLASS;
         if (m.transmission < 1.0f && m.metallic > 0.0f) f |= gpu::FEATURE_METAL;
     };
-    for (const gpu::Triangle& t : flat.triangles) uses(t.material);
+    // Textures, normal maps and alpha tests only where a triangle's material has them (drt's
+    // spheres have no texture coordinates: their textures are ignored).
+    const bool attributes = !flat.attributes.empty() && !flat.material_textures.empty();
+    for (size_t i = 0; i < flat.triangles.size(); ++i) {
+        const uint32_t material = flat.triangles[i].material;
+        uses(material);
+        const gpu::Material& m = flat.materials[material];
+        if (m.flags & (gpu::MATERIAL_ALPHA_MASK | gpu::MATERIAL_ALPHA_BLEND)) f |= gpu::FEATURE_ALPHA;
+        if (!attributes) continue;
+        const gpu::MaterialTextures& t = flat.material_textures[material];
+        if (t.normal.texture != gpu::NONE) f |= gpu::FEATURE_NORMAL_MAPS;
+        const gpu::TriangleAttributes& a = flat.attributes[i];
+        const glm::vec4 white(1.0f);
+        if (t.base_color.texture != gpu::NONE || t.metallic_roughness.texture != gpu::NONE ||
+            t.emissive.texture != gpu::NONE || a.color0 != white || a.color1 != white ||
+            a.color2 != white)
+            f |= gpu::FEATURE_TEXTURES;
+    }
     for (const gpu::Sphere& s : flat.spheres) uses(s.material);
     if (!flat.spheres.empty()) f |= gpu::FEATURE_SPHERES;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;

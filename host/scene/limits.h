@@ -17,6 +17,10 @@ namespace drt::limits {
 // 300 MB of vertex data, so 1 GiB leaves room for the textures drt ignores.
 inline constexpr uint64_t kMaxFileBytes = 1ull << 30;
 
+// Every file a scene's buffers and images name, read through drt's callbacks, together: images
+// may name one large file many times and tinygltf reads it once for each.
+inline constexpr uint64_t kMaxReadBytes = 2 * kMaxFileBytes;
+
 // tinygltf keeps every buffer in memory, each as large as its byteLength (checked against its
 // data), and buffers may name the same file again: their byteLengths together are bounded as
 // one file is.
@@ -63,6 +67,12 @@ inline constexpr uint64_t kMaxUnbackedAccessorBytes = 128ull << 20;
 // triangles x 3 vertices x 24 bytes of position and normal = 200 MB), for accessors that hold
 // more vertices than their primitives use.
 inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
+
+// Decoded images, 8-bit RGBA: one image of at most 2^26 texels (8192 x 8192, 256 MiB), all
+// together at most 1 GiB, checked on the image header before stb_image allocates. The
+// renderer keeps them in one texel buffer, which the device bounds again (maxTexelBufferElements).
+inline constexpr uint64_t kMaxImageTexels = 1ull << 26;
+inline constexpr uint64_t kMaxImageBytes = 1ull << 30;
 
 // Animation keys, counted over the channels: each channel keeps its own decoded times and values
 // (20 bytes a key), and channels may share one accessor, so the file's bytes do not bound them.

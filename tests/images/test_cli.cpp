@@ -53,12 +53,12 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
-    std::string out = cli_scratch("textured.exr");
-    CliRun r = run_drt("render " + data + "valid/BoxTextured.gltf --spp 1 --width 8 --out " + out);
+    std::string out = cli_scratch("skinned.exr");
+    CliRun r = run_drt("render " + data + "valid/SimpleSkin.gltf --spp 1 --width 8 --out " + out);
     EXPECT_EQ(r.code, 0);
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("drt: warning:"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("textur"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("skin"), std::string::npos) << r.err;
 }
 
 class InvalidSample : public ::testing::TestWithParam<std::string> {};
@@ -139,6 +139,27 @@ TEST(Cli, StatsJsonHasTheContractFields) {
 TEST(Cli, InfoDescribesTheScene) {
     CliRun r = run_drt("info " + data + "valid/Box.gltf");
     EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(Cli, InfoListsTexturesAndSaysOnceThatOcclusionIsNotUsed) {
+    // BoxTextured (data URIs only) with an occlusionTexture added: no warning, and drt info
+    // lists the texture, its size and user, and the occlusion note.
+    std::ifstream in(data + "valid/BoxTextured.gltf");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string gltf = text.str();
+    const size_t at = gltf.find("\"pbrMetallicRoughness\"");
+    ASSERT_NE(at, std::string::npos);
+    gltf.insert(at, "\"occlusionTexture\": {\"index\": 0}, ");
+    const std::string path = cli_scratch("occluded.gltf");
+    std::ofstream(path) << gltf;
+    CliRun r = run_drt("info " + path);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(r.err, "");
+    const std::stringstream o(r.out);
+    for (const char* want : {"textures     1 used", "211 x 211, bilinear", "used by",
+                             ".baseColor", "occlusionTexture not used", "features"})
+        EXPECT_NE(o.str().find(want), std::string::npos) << want << " missing in " << o.str();
 }
 
 } // namespace
