@@ -90,6 +90,7 @@ add_library(drt_core STATIC
   host/render/bindings.cpp
   host/render/bvh.cpp
   host/render/camera.cpp
+  host/render/environment.cpp
   host/render/features.cpp
   host/render/film.cpp
   host/render/flatten.cpp

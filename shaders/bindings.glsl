@@ -21,6 +21,8 @@ const bool HAS_GLASS = (FEATURES & FEATURE_GLASS) != 0u;
 const bool HAS_THIN_LENS = (FEATURES & FEATURE_THIN_LENS) != 0u;
 const bool HAS_MOTION = (FEATURES & FEATURE_MOTION) != 0u;
 const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
+const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
+const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals_ubo; };
 // The per-render constants, copied once from the uniform buffer by load_globals(), the first
@@ -43,8 +45,10 @@ DRT_TABLE(BINDING_LIGHTS, light_texels);
 DRT_TABLE(BINDING_PUNCTUAL, punctual_texels);
 DRT_TABLE(BINDING_MOTION_TRACKS, track_texels);
 DRT_TABLE(BINDING_MOTION_KEYS, key_texels);
+DRT_TABLE(BINDING_ENV_TEXELS, env_texels);
 #undef DRT_TABLE
 layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
+layout(binding = BINDING_ENV_CDF, r32ui) uniform readonly restrict uimageBuffer env_cdf_texels;
 // What the kernels write.
 layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
@@ -120,6 +124,11 @@ MotionKey key_at(uint i) {
     uvec4 t = DRT_TEXEL(key_texels, KEY_TEXELS, i, 3u);
     return MotionKey(r0, r1, r2, uintBitsToFloat(t.x), t.y, t.z, t.w);
 }
+
+// Environment map pixel i (rgb radiance, w its pdf over the unit square) and cdf entry i
+// (environment.glsl).
+vec4 env_texel(uint i) { return uintBitsToFloat(DRT_TEXEL(env_texels, ENV_TEXELS, i, 0u)); }
+float env_cdf_at(uint i) { return uintBitsToFloat(imageLoad(env_cdf_texels, int(i)).x); }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers
 // and does not branch around code: both sides of every `if` run, masked, and a loop runs until

@@ -9,6 +9,7 @@
 
 #include "bindings.glsl"
 #include "bvh.glsl"
+#include "environment.glsl"
 #include "lights.glsl"
 #include "materials.glsl"
 
@@ -133,7 +134,8 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 }
 
 // Direct light at a vertex whose lobe is diffuse or fuzzy metal: LIGHT_SAMPLES area-light
-// samples and every punctual light, each with a shadow ray. Both lobes sample their directions
+// samples, one environment sample (when the environment emits) and every punctual light, each
+// with a shadow ray. Both lobes sample their directions
 // with weight = albedo, so f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
 // diffuse, fuzz_pdf about the mirror direction for metal (materials.glsl). n is the shading
 // normal and ng the geometric normal, both facing the viewer. With n light samples, MIS weighs
@@ -145,23 +147,30 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
-    // LIGHT_SAMPLES area-light samples, then every punctual light, through one loop with one
-    // shadow ray call site, tested at the bottom (bindings.glsl, "Loops on lavapipe").
+    // LIGHT_SAMPLES area-light samples, the environment's sample, then every punctual light,
+    // through one loop with one shadow ray call site, tested at the bottom (bindings.glsl,
+    // "Loops on lavapipe"). --light-samples 0 turns the environment's off too (BSDF only).
     uint area = HAS_AREA_LIGHTS && globals.num_lights > 0u ? LIGHT_SAMPLES : 0u;
-    uint count = area + (HAS_PUNCTUAL_LIGHTS ? globals.num_punctual : 0u);
+    uint lit = area + (HAS_ENV_LIGHT && LIGHT_SAMPLES > 0u ? 1u : 0u); // MIS'd samples
+    uint count = lit + (HAS_PUNCTUAL_LIGHTS ? globals.num_punctual : 0u);
     if (count > 0u) {
         uint k = 0u;
         do {
             LightSample ls;
             if (k < area) ls = sample_area_light(p, time, s);
-            else ls = sample_punctual(k - area, p, time);
+            else if (k < lit) ls = sample_environment(n, s);
+            else ls = sample_punctual(k - lit, p, time);
             float cos_s = dot(n, ls.dir);
             float bsdf_pdf = metal ? fuzz_pdf(ls.dir, mirror, roughness) : max(cos_s, 0.0) / PI;
             float weight = 1.0; // punctual: a delta light, no MIS
             if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
                          (float(LIGHT_SAMPLES) * ls.pdf);
-            bool usable = k < area ? ls.pdf > 0.0 : max3(ls.radiance) > 0.0;
+            else if (k < lit)
+                weight = power_heuristic(ls.pdf, bsdf_pdf) / ls.pdf;
+            bool usable = k < area ? ls.pdf > 0.0
+                          : k < lit ? ls.pdf > 0.0 && max3(ls.radiance) > 0.0
+                                    : max3(ls.radiance) > 0.0;
             if (usable && cos_s > 0.0 && bsdf_pdf > 0.0) {
                 rays++;
                 if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from))
@@ -179,6 +188,7 @@ struct Path {
     vec3 beta;      // throughput from the camera to the ray's origin
     float prev_pdf; // solid-angle pdf of the non-specular direction that led here
     vec3 prev_p;    // where the ray left from (the MIS of an emitter it hits)
+    vec3 prev_n;    // the shading normal there (the MIS of a uniform environment it reaches)
     uint from;      // the primitive the ray leaves (NONE: the camera)
     uint depth;     // scattering events so far
     bool specular;  // the previous vertex was the camera or a specular lobe: no MIS
@@ -186,7 +196,7 @@ struct Path {
 };
 
 Path begin_path(Ray ray) {
-    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, NONE, 0u, true, true);
+    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, vec3(0.0), NONE, 0u, true, true);
 }
 
 // One vertex of the path: the ray's nearest hit, what it emits, next-event estimation there,
@@ -199,7 +209,15 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     Hit hit;
     rays++;
     if (!trace_closest(ray, 0.0, FAR, path.from, hit)) {
-        path.L += path.beta * globals.background.rgb;
+        if (HAS_ENV_LIGHT) {
+            // The environment, weighed against the sample direct_light() would have taken.
+            vec3 Le = env_radiance(ray.dir);
+            if (!path.specular && LIGHT_SAMPLES > 0u)
+                Le *= power_heuristic(path.prev_pdf, environment_pdf(path.prev_n, ray.dir));
+            path.L += path.beta * Le;
+        } else {
+            path.L += path.beta * globals.background.rgb;
+        }
         path.alive = false;
         return;
     }
@@ -267,6 +285,7 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
         return;
     }
     path.prev_p = sh.p;
+    path.prev_n = nv;
     path.from = hit.prim;
     // Leave on the side the new direction goes: transmission crosses the surface.
     path.ray.origin = offset_ray(sh.p, sh.p_err, dot(dir, ng) > 0.0 ? ng : -ng);

@@ -45,7 +45,11 @@ DRT_CONST uint BINDING_ACCUM = 9;      // uvec4[ACCUM_UVEC4S_PER_PIXEL * pixels]
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
 DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[] (texels): each moving node's keys
 DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[] (texels): the keys of all tracks
-DRT_CONST uint BINDING_COUNT = 13;
+// The environment map (shaders/environment.glsl, host/render/environment.cpp): one texel a
+// map pixel (rgb radiance, w the pixel's pdf over [0,1]^2), and its cdfs as R32UI float bits.
+DRT_CONST uint BINDING_ENV_TEXELS = 13; // vec4[width * height], texel buffer, row 0 at +Y
+DRT_CONST uint BINDING_ENV_CDF = 14;    // float[(height + 1) + height * (width + 1)] (R32UI)
+DRT_CONST uint BINDING_COUNT = 15;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -58,7 +62,9 @@ DRT_CONST uint FEATURE_GLASS = 1u << 4;
 DRT_CONST uint FEATURE_THIN_LENS = 1u << 5;
 DRT_CONST uint FEATURE_MOTION = 1u << 6;
 DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
-DRT_CONST uint FEATURE_COUNT = 8; // bits in use (host/render/features.cpp names each)
+DRT_CONST uint FEATURE_ENV_MAP = 1u << 8;   // the environment is an equirectangular map (--env)
+DRT_CONST uint FEATURE_ENV_LIGHT = 1u << 9; // the environment (map or uniform) emits: NEE + MIS
+DRT_CONST uint FEATURE_COUNT = 10; // bits in use (host/render/features.cpp names each)
 
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
@@ -244,7 +250,11 @@ struct SceneGlobals {
     uint seed;
     uint camera_motion; // MotionTrack of the camera's node, NONE when it does not move
     uint loop_probe;    // LOOP_PROBE_ITERATIONS
-    uint pad2;
+    uint env_width;     // environment map pixels (0: no map, the background is uniform)
+    uint env_height;
+    float env_cos;      // the map's rotation about +Y (--env-rotate): world = R_y local
+    float env_sin;
+    uint pad0;
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds.
@@ -367,6 +377,7 @@ DRT_CONST uint AREA_LIGHT_TEXELS = 1;
 DRT_CONST uint PUNCTUAL_TEXELS = 4;
 DRT_CONST uint TRACK_TEXELS = 1;
 DRT_CONST uint KEY_TEXELS = 4;
+DRT_CONST uint ENV_TEXELS = 1;
 
 #ifdef __cplusplus
 static_assert(sizeof(BvhNode) == 16 * NODE_TEXELS);
@@ -378,7 +389,7 @@ static_assert(sizeof(AreaLight) == 16 * AREA_LIGHT_TEXELS);
 static_assert(sizeof(PunctualLight) == 16 * PUNCTUAL_TEXELS);
 static_assert(sizeof(MotionTrack) == 16 * TRACK_TEXELS);
 static_assert(sizeof(MotionKey) == 16 * KEY_TEXELS);
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_SHADING_NORMALS >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_ENV_LIGHT >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);
@@ -403,6 +414,7 @@ DRT_AT(MotionTrack, first, 0); DRT_AT(MotionTrack, count, 4);
 DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, strata, 132); DRT_AT(SceneGlobals, loop_probe, 152);
+DRT_AT(SceneGlobals, env_width, 156); DRT_AT(SceneGlobals, env_cos, 164);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);
 DRT_AT(DisplayParams, scale, 8); DRT_AT(DisplayParams, preview_divisor, 24);

@@ -14,7 +14,7 @@ std::vector<VkDescriptorType> render_bindings() {
     for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_PRIM_INDEX, gpu::BINDING_TRIANGLES,
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
-                       gpu::BINDING_MOTION_KEYS})
+                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_ENV_TEXELS, gpu::BINDING_ENV_CDF})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
 }
@@ -62,6 +62,8 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
+    b[gpu::BINDING_ENV_TEXELS] = texels(ctx, flat.env_texels, "environment map");
+    b[gpu::BINDING_ENV_CDF] = texels(ctx, flat.env_cdf, "environment cdfs");
     uint64_t pixels = uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");

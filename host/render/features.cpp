@@ -9,7 +9,8 @@ namespace drt {
 
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",
-    "glass",   "thin-lens",   "motion",          "shading-normals"};
+    "glass",   "thin-lens",   "motion",          "shading-normals",
+    "env-map", "env-light"};
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -30,6 +31,11 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;
     if (!flat.tracks.empty() && globals.shutter_close > globals.shutter_open)
         f |= gpu::FEATURE_MOTION;
+    // The environment is a light (NEE + MIS) wherever it emits at all: a map, or a uniform
+    // background that is not black. A black one keeps the miss branch of before.
+    const glm::vec3 bg(globals.background);
+    if (!flat.env_texels.empty()) f |= gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT;
+    else if (bg.x > 0.0f || bg.y > 0.0f || bg.z > 0.0f) f |= gpu::FEATURE_ENV_LIGHT;
     return f;
 }
 

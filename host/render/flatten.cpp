@@ -3,6 +3,7 @@
 // orders them (the lights need the geometry records, the BVH the motion).
 #include "render/flatten.h"
 
+#include "render/environment.h"
 #include "render/geometry.h"
 #include "render/lights.h"
 #include "render/materials.h"
@@ -33,6 +34,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.normals = std::move(geometry.normals);
     f.spheres = std::move(geometry.spheres);
     f.punctual = pack_punctual_lights(scene, moving);
+    pack_environment(scene.environment, f);
     return f;
 }
 

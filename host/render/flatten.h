@@ -26,6 +26,11 @@ struct FlatScene {
     std::vector<gpu::PunctualLight> punctual;
     std::vector<gpu::MotionTrack> tracks; // empty unless something moves while the shutter is open
     std::vector<gpu::MotionKey> keys;
+    // The environment map (render/environment.h): rgb and pdf per pixel, then its cdfs; both
+    // empty when the background is uniform.
+    std::vector<glm::vec4> env_texels;
+    std::vector<float> env_cdf;
+    uint32_t env_width = 0, env_height = 0;
     Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
 };
 

@@ -43,6 +43,10 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     strata_grid(g.strata, g.strata_x, g.strata_y);
     g.seed = settings.seed;
     g.loop_probe = gpu::LOOP_PROBE_ITERATIONS;
+    g.env_width = flat.env_width;
+    g.env_height = flat.env_height;
+    g.env_cos = std::cos(scene.environment.rotation);
+    g.env_sin = std::sin(scene.environment.rotation);
     return g;
 }
 

@@ -86,6 +86,17 @@ struct Camera {
     uint32_t motion = STATIC; // the camera's node may move too
 };
 
+// An equirectangular environment map (--env; docs/conventions.md, "Background"): pixel (i, j),
+// row 0 at the top, is the radiance around the local direction of u = (i + 0.5) / width,
+// v = (j + 0.5) / height, theta = pi v from +Y, phi = 2 pi u with u = 0 towards -Z and
+// u = 1/4 towards +X (Mitsuba 3's `envmap`); world = R_y(rotation) local.
+struct EnvironmentMap {
+    uint32_t width = 0; // 0: none
+    uint32_t height = 0;
+    std::vector<glm::vec3> radiance; // width * height, row 0 at the top (+Y)
+    float rotation = 0.0f;           // radians about +Y, right-handed
+};
+
 struct Scene {
     std::vector<Triangle> triangles;
     std::vector<Sphere> spheres;
@@ -97,7 +108,8 @@ struct Scene {
     uint32_t animation_count = 0;          // glTF animations that move nodes
     uint32_t animated_nodes = 0;           // nodes moved by them
     std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
-    glm::vec3 background{0.0f};
+    glm::vec3 background{0.0f}; // uniform radiance of rays that leave the scene
+    EnvironmentMap environment; // when it has pixels, it replaces the background
     std::vector<std::string> warnings; // ignored features etc., shown as one line by the CLI
 
     // World bounds of all geometry (lo > hi when there is none).

@@ -47,8 +47,16 @@ const Case CASES[] = {
          s.triangles[0].motion = 0;
      }},
     {gpu::FEATURE_SHADING_NORMALS, [](Scene& s) { s.triangles[0].has_normals = true; }},
+    // A map is a light too: it sets both environment bits.
+    {gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT,
+     [](Scene& s) {
+         s.environment.width = 2, s.environment.height = 1;
+         s.environment.radiance = {glm::vec3(1.0f), glm::vec3(0.0f)};
+     }},
+    {gpu::FEATURE_ENV_LIGHT, [](Scene& s) { s.background = glm::vec3(0.0f, 0.5f, 0.0f); }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
+// (env-map's case sets env-light as well; the count still matches one case per bit.)
 
 uint32_t features_of(const Scene& s) {
     FlatScene flat = flatten(s);
