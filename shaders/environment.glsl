@@ -49,7 +49,8 @@ vec3 env_radiance(vec3 dir) {
 float environment_pdf(vec3 n, vec3 dir) {
     if (!env_has_map()) return max(dot(n, dir), 0.0) * (1.0 / PI);
     vec3 d = env_to_local(dir);
-    float sin_theta = sqrt(max(0.0, 1.0 - d.y * d.y));
+    // sin(theta) from x and z, not sqrt(1 - y^2): that cancels near the poles.
+    float sin_theta = length(d.xz);
     if (!(sin_theta > 0.0)) return 0.0;
     return env_texel(env_pixel(d)).w / (2.0 * PI * PI * sin_theta);
 }

@@ -18,6 +18,8 @@ std::string usage() {
            "             [--seed S] [--camera NAME] [--stats STATS.json] [--png PREVIEW.png]\n"
            "             [--light-samples N] [--adaptive-threshold T] [--adaptive-depth D]\n"
            "             [--exposure EV] [--device SUBSTRING] [--validate]\n"
+           "             [--env MAP.exr|MAP.hdr] [--env-rotate DEG] [--env-intensity K]\n"
+           "             [--background R,G,B]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n";
 }
@@ -51,6 +53,25 @@ static float parse_float(const std::string& option, const std::string& value, fl
         throw Error(option + " wants a number in [" + std::to_string(lo) + ", " +
                     std::to_string(hi) + "], got '" + value + "'");
     return v;
+}
+
+// "R,G,B": three numbers in [0, MAX_RADIANCE].
+static std::array<float, 3> parse_rgb(const std::string& option, const std::string& value) {
+    std::array<float, 3> rgb{};
+    size_t start = 0;
+    for (int c = 0; c < 3; ++c) {
+        size_t comma = value.find(',', start);
+        if ((c < 2) != (comma != std::string::npos))
+            throw Error(option + " wants three numbers R,G,B, got '" + value + "'");
+        std::string part = value.substr(start, c < 2 ? comma - start : std::string::npos);
+        char* end = nullptr;
+        float v = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0f || v > MAX_RADIANCE)
+            throw Error(option + " wants three numbers R,G,B in [0, 1e9], got '" + value + "'");
+        rgb[c] = v;
+        start = comma + 1;
+    }
+    return rgb;
 }
 
 Options parse_options(int argc, char** argv) {
@@ -91,6 +112,11 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--frames") o.frames = parse_uint(a, value(), 1, 1u << 20);
         else if (a == "--exposure") o.exposure = parse_float(a, value(), -32.0f, 32.0f);
         else if (a == "--validate") o.validate = true;
+        else if (a == "--env") o.env = value();
+        else if (a == "--env-rotate") o.env_rotate = parse_float(a, value(), -3600.0f, 3600.0f);
+        else if (a == "--env-intensity")
+            o.env_intensity = parse_float(a, value(), 0.0f, MAX_RADIANCE);
+        else if (a == "--background") o.background = parse_rgb(a, value());
         else if (a == "--sampler") {
             std::string s = value();
             if (s == "random") o.sampler = gpu::SAMPLER_RANDOM;
@@ -117,6 +143,8 @@ Options parse_options(int argc, char** argv) {
             throw Error("--sampler regular traces an n x n grid: --spp must be a square (1, 4, 9, "
                         "16, ...), got " + std::to_string(o.spp));
     }
+    if (!o.env.empty() && o.background)
+        throw Error("--env and --background both set the environment: give one");
     if (o.command == "view" && o.screenshot.empty() != (o.frames == 0) && !o.screenshot.empty())
         throw Error("--screenshot needs --frames N");
     return o;

@@ -2,6 +2,7 @@
 // checks. Every bad value is a drt::Error with one line that names the option.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -30,12 +31,20 @@ struct Options {
     uint32_t frames = 0; // --frames N (view, scripted)
     float exposure = 0.0f; // --exposure EV for PNG previews and the viewer
     bool validate = false; // --validate: Vulkan validation layers on
+    // The environment (docs/conventions.md, "Background"): an equirectangular map, its turn
+    // about +Y, a factor on its radiance (or on the uniform background's), a uniform
+    // background instead of the scene's.
+    std::string env;              // --env FILE.exr|FILE.hdr
+    float env_rotate = 0.0f;      // --env-rotate DEG
+    float env_intensity = 1.0f;   // --env-intensity K
+    std::optional<std::array<float, 3>> background; // --background R,G,B
 };
 
 // Limits, with their reasons.
 inline constexpr uint32_t MAX_SPP = 1u << 20;        // sample counts are exact in a float sum
 inline constexpr uint32_t MAX_IMAGE_SIZE = 16384;    // per side; 16384^2 x 32 B of accumulation
 inline constexpr uint32_t MAX_BOUNCES = 1024;
+inline constexpr float MAX_RADIANCE = 1e9f;          // --background, --env-intensity
 
 Options parse_options(int argc, char** argv);
 std::string usage();

@@ -9,7 +9,9 @@
 
 namespace drt {
 
-// Loads the scene the options name (with --camera) and prints its warnings as one line.
+// Loads the scene the options name (with --camera), applies the environment options (--env,
+// --background, ...; a scene with no light gets a white environment, which is warned of) and
+// prints its warnings as one line.
 Scene load_scene(const Options& options);
 
 // The render the options ask for: image size (from the camera's aspect ratio where not

@@ -80,6 +80,17 @@ Image read_exr(const std::string& path) {
     }
 }
 
+Image read_hdr(const std::string& path) {
+    int w = 0, h = 0, n = 0;
+    if (!stbi_is_hdr(path.c_str())) throw Error("cannot read " + path + ": not a Radiance .hdr file");
+    float* data = stbi_loadf(path.c_str(), &w, &h, &n, 4);
+    if (!data) throw Error("cannot read " + path + ": " + stbi_failure_reason());
+    Image image{static_cast<uint32_t>(w), static_cast<uint32_t>(h),
+                std::vector<float>(data, data + size_t(w) * h * 4)};
+    stbi_image_free(data);
+    return image;
+}
+
 uint8_t to_srgb8(float linear, float exposure) {
     float x = linear * std::exp2(exposure);
     if (!(x > 0.0f)) x = 0.0f; // NaN and negatives to black

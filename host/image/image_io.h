@@ -18,6 +18,8 @@ struct Image {
 
 void write_exr(const std::string& path, const Image& image);
 Image read_exr(const std::string& path);
+// Radiance RGBE (.hdr) through stb_image, linear as stored; A = 1.
+Image read_hdr(const std::string& path);
 
 // Linear radiance to 8-bit sRGB: x * 2^exposure, clamped to [0, 1], sRGB OETF, rounded.
 uint8_t to_srgb8(float linear, float exposure = 0.0f);

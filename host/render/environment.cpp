@@ -9,8 +9,6 @@
 // zero weight has a zero-width interval exactly and is never picked.
 #include "render/environment.h"
 
-#include "error.h"
-
 #include <cmath>
 
 namespace drt {
@@ -34,7 +32,7 @@ void pack_environment(const EnvironmentMap& map, FlatScene& flat) {
         }
         total += row[j];
     }
-    if (!(total > 0.0)) throw Error("the environment map is black everywhere (no light)");
+    if (!(total > 0.0)) return; // black everywhere: no light, a black background
     flat.env_width = w;
     flat.env_height = h;
     flat.env_texels.resize(size_t(w) * h);

@@ -9,7 +9,7 @@
 namespace drt {
 
 // Fills flat.env_texels, env_cdf, env_width and env_height from the scene's map (nothing
-// when it has none). Throws drt::Error for a map with no light at all.
+// when it has none, or when it is black everywhere: then the background is black).
 void pack_environment(const EnvironmentMap& map, FlatScene& flat);
 
 } // namespace drt

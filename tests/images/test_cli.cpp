@@ -70,6 +70,12 @@ TEST_P(ValidSample, Renders) {
     EXPECT_EQ(im.width, 24u);
     EXPECT_EQ(im.height, 16u);
     for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
+    // None of these has a light: the white environment lights it (docs/conventions.md,
+    // "Background"), so the image is not black, and the warning says so.
+    double sum = 0;
+    for (size_t i = 0; i < im.rgba.size(); i += 4) sum += im.rgba[i] + im.rgba[i + 1] + im.rgba[i + 2];
+    EXPECT_GT(sum, 0.0) << "a black image";
+    EXPECT_NE(r.err.find("no light"), std::string::npos) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -144,12 +150,32 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refused("render " + ok + " --width 0" + tail, out);
     expect_refused("render " + ok + " --height 99999" + tail, out);
     expect_refused("render " + ok + " --sampler fancy" + tail, out);
-    // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold.
-    expect_refused("render " + ok + " --width 16384 --height 16384" + tail, out);
+    // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold. (A
+    // black background: Triangle.gltf has no light, and its warning would be a second line.)
+    expect_refused("render " + ok + " --background 0,0,0 --width 16384 --height 16384" + tail, out);
     expect_refused("render " + ok + " --sampler regular --spp 8" + tail, out);
     expect_refused("render " + ok + " --max-bounces 100000" + tail, out);
     expect_refused("render " + ok + " --camera nosuchcamera" + tail, out);
-    expect_refused("render " + ok + " --device nosuchdevice" + tail, out);
+    expect_refused("render " + ok + " --background 0,0,0 --device nosuchdevice" + tail, out);
+    // The environment's options (README, "Command line").
+    expect_refused("render " + ok + " --env /nonexistent/sky.exr" + tail, out);
+    expect_refused("render " + ok + " --env " + data + "valid/Box.gltf" + tail, out);
+    for (const char* name : {"fake.exr", "fake.hdr"}) {
+        std::string fake = scratch(name);
+        std::ofstream(fake) << "not an image\n";
+        expect_refused("render " + ok + " --env " + fake + tail, out);
+        expect_refused("render " + ok + " --env " + fake + " --background 1,1,1" + tail, out);
+    }
+    expect_refused("render " + ok + " --env-rotate north" + tail, out);
+    expect_refused("render " + ok + " --env-rotate 1e9" + tail, out);
+    expect_refused("render " + ok + " --env-intensity -1" + tail, out);
+    expect_refused("render " + ok + " --env-intensity" + tail, out);
+    expect_refused("render " + ok + " --background 1,2" + tail, out);
+    expect_refused("render " + ok + " --background 1,2,3,4" + tail, out);
+    expect_refused("render " + ok + " --background 1,x,3" + tail, out);
+    expect_refused("render " + ok + " --background -1,0,0" + tail, out);
+    expect_refused("render " + ok + " --background 1,,3" + tail, out);
+    expect_refused("render " + ok + " --background nan,0,0" + tail, out);
     expect_refused("render " + ok + " --frobnicate" + tail, out);
     expect_refused("render " + ok, out); // no --out
     expect_refused("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");

@@ -84,7 +84,28 @@ struct FresnelResult {
     float pad1;
 };
 
+// environment.comp: one environment sample from a vertex with normal n (sample_environment),
+// and what environment_pdf / env_radiance say of the direction it returns.
+struct EnvCase {
+    vec3 n;
+    uint pixel; // the Sampler's pixel and sample index (random sampler)
+    uint index;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+struct EnvResult {
+    vec3 dir;
+    float pdf;        // LightSample.pdf
+    vec3 radiance;    // LightSample.radiance
+    float pdf_eval;   // environment_pdf(n, dir)
+    vec3 radiance_eval; // env_radiance(dir)
+    float pad0;
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(EnvCase) == 32);
+static_assert(sizeof(EnvResult) == 48);
 static_assert(sizeof(IntersectCase) == 96);
 static_assert(sizeof(TraverseResult) == 32);
 } // namespace drt::gpu
