@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -95,6 +96,10 @@ int run_info(const Options& o) {
                 c.focus_distance, c.shutter_open, c.shutter_close);
     std::printf("background   (%g, %g, %g)\n", scene.background.x, scene.background.y,
                 scene.background.z);
+    if (scene.environment.width > 0)
+        std::printf("environment  %u x %u map, turned %g degrees about +Y\n",
+                    scene.environment.width, scene.environment.height,
+                    scene.environment.rotation * 180.0 / M_PI);
     std::printf("animations   %u moving %u nodes\n", scene.animation_count, scene.animated_nodes);
     std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
                 scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,
