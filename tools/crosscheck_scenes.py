@@ -23,6 +23,12 @@ Conventions of the conversion (DESIGN.md on drt's side, Mitsuba 3's plugin docs 
 - camera: yfov -> `perspective` / `thinlens` fov (degrees) with fov_axis "y", to_world =
   look_at(eye, target, +Y); apertureRadius/focusDistance -> aperture_radius/focus_distance;
 - background rgb -> `constant` emitter;
+- environment map (env: a function of the unit direction, sampled into a W x H
+  latitude-longitude EXR per renderer, at the directions where each puts its pixel centres:
+  Mitsuba's rows run pole to pole, drt's are centred in their bands, see env_pixels) -> drt
+  `--env FILE --env-rotate DEG`, Mitsuba `envmap` with to_world = rotate(+Y, DEG) (the same
+  directions otherwise: docs/conventions.md, "Background"; drt's lookups are nearest,
+  Mitsuba's bilinear, so the sky is smooth);
 - a moving sphere (moving_sphere: centre linear from c0 at t = 0 to c1 at t = 1, glTF
   translation keys, camera shutter in extras) has no Mitsuba 3 equivalent (no animated
   shapes): to_mitsuba(time=t) places it at time t, and a caller averages renders over t;
@@ -49,6 +55,7 @@ class Scene:
         self.lights = []      # dicts
         self.camera = None
         self.background = None
+        self.env = None       # dict(fn=radiance of a local unit direction, width, height, rotate)
         self.motion = {}      # shape index -> the centre at t = 1 (moving_sphere)
         self.expect_mismatch = None  # a reason: the scene is informational (a known difference)
 
@@ -129,6 +136,36 @@ class Scene:
         if self.background is not None:
             g.background(self.background)
         g.write(path)
+
+    # ---- the environment map (both renderers read the same file) ------------------------
+    def env_pixels(self, renderer="drt"):
+        """The map as rows of (r, g, b), row 0 at the top, each pixel the radiance at the
+        direction where `renderer` puts the pixel's centre: phi = 2 pi (i + 0.5) / W from -Z
+        towards +X for both; theta = pi (j + 0.5) / H from +Y for drt (and pbrt), but
+        pi j / (H - 1) for Mitsuba's envmap, whose rows run from pole to pole (measured: its
+        eval at v returns row v (H - 1)). So each renderer sees the same sky function."""
+        e = self.env
+        rows = []
+        for j in range(e["height"]):
+            theta = (math.pi * (j + 0.5) / e["height"] if renderer == "drt"
+                     else math.pi * j / (e["height"] - 1))
+            row = []
+            for i in range(e["width"]):
+                phi = 2.0 * math.pi * (i + 0.5) / e["width"]
+                d = (math.sin(theta) * math.sin(phi), math.cos(theta),
+                     -math.sin(theta) * math.cos(phi))
+                row.append(tuple(e["fn"](d)))
+            rows.append(row)
+        return rows
+
+    def env_path(self, directory, renderer="drt"):
+        return os.path.join(directory, "%s_env_%s.exr" % (self.name, renderer))
+
+    def drt_args(self, directory):
+        """drt's command-line options for what the glTF cannot say (the environment map)."""
+        if self.env is None:
+            return []
+        return ["--env", self.env_path(directory), "--env-rotate", str(self.env["rotate"])]
 
     # ---- Mitsuba 3 -----------------------------------------------------------------------
     def to_mitsuba(self, mi, spp, max_bounces, mesh_dir, seed=0, time=0.0):
@@ -233,6 +270,10 @@ class Scene:
                                                  up=_up_for(l["position"], l["target"]))}
         if self.background is not None:
             d["background"] = {"type": "constant", "radiance": rgb(self.background)}
+        if self.env is not None:
+            d["environment"] = {"type": "envmap", "filename": self.env_path(mesh_dir, "mitsuba"),
+                                "to_world": mi.ScalarTransform4f().rotate([0, 1, 0],
+                                                                          self.env["rotate"])}
         c = self.camera
         sensor = {"type": "perspective" if c["aperture"] <= 0.0 else "thinlens",
                   "fov": math.degrees(c["yfov"]), "fov_axis": "y",
@@ -429,6 +470,37 @@ def background():
     return s
 
 
+def environment_map():
+    s = Scene("environment_map", "an equirectangular sky (--env, turned 40 degrees) as the only "
+              "light: a smooth sky, a dark ground and a soft bright sun, over a floor, a diffuse "
+              "and a mirror sphere (drt --env vs Mitsuba envmap)", bounces=(8,))
+    white = s.material("white", (0.75, 0.75, 0.75))
+    s.quad([-3, 0, 3], [6, 0, 0], [0, 0, -6], white)
+    s.sphere([-0.6, 0.5, 0.0], 0.5, s.material("green", (0.2, 0.7, 0.3)))
+    s.sphere([0.6, 0.5, -0.3], 0.5, s.material("mirror", (0.9, 0.8, 0.6), metallic=1.0,
+                                                roughness=0.0))
+    # The sun in the map's own frame: up 40 degrees, a quarter turn from -Z towards +X.
+    sun = (math.cos(math.radians(40)) * math.sin(math.radians(70)), math.sin(math.radians(40)),
+           -math.cos(math.radians(40)) * math.cos(math.radians(70)))
+
+    def sky(d):
+        # Smooth everywhere (Mitsuba's bilinear lookups and drt's nearest ones then agree to
+        # second order): the ground fades into the sky over +-10 degrees of the horizon.
+        c = sum(a * b for a, b in zip(d, sun))
+        glow = 40.0 * math.exp((c - 1.0) / 0.01)  # a soft sun, ~8 degrees wide
+        t = min(1.0, max(0.0, (d[1] + 0.17) / 0.34))
+        t = t * t * (3.0 - 2.0 * t)
+        up = max(d[1], 0.0)
+        sky_rgb = (0.3, 0.45, 0.8 - 0.4 * up)
+        ground = (0.25, 0.18, 0.12)
+        return tuple(g + t * (k - g) + glow * w
+                     for g, k, w in zip(ground, sky_rgb, (1.0, 0.9, 0.8)))
+
+    s.env = dict(fn=sky, width=512, height=256, rotate=40.0)
+    s.set_camera([0, 1.5, 4.0], [0, 0.6, 0], yfov=0.8)
+    return s
+
+
 def emissive_sphere():
     s = Scene("emissive_sphere", "an emissive sphere (extras sphere + emissive material) lights a "
               "floor, a wall and a diffuse sphere", bounces=(8,))
@@ -576,7 +648,8 @@ def combined():
 
 
 ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
-       directional_light, spot_inner, spot_penumbra, background, emissive_sphere, emitter_sides, aspect,
+       directional_light, spot_inner, spot_penumbra, background, environment_map, emissive_sphere,
+       emitter_sides, aspect,
        metal_mix, glass_tinted, smooth_normals, combined]
 
 
