@@ -218,7 +218,9 @@ TEST(Metal, SmoothMirrorReflectsExactlyItsAlbedo) {
 TEST(Metal, RoughMetalNeverReflectsMoreThanSmooth) {
     // Fuzzing can only send directions below the surface (absorbed, docs/conventions.md), never add
     // energy: under a uniform background a rough sphere is at most the smooth one everywhere,
-    // and strictly darker on average.
+    // and strictly darker on average. BSDF sampling alone, so that this holds sample by sample
+    // (each is a or 0): with the background sampled as a light too (NEE + MIS), a sample may
+    // exceed a, and the bound holds in expectation only.
     Material m;
     m.base_color = vec3(0.8f);
     m.metallic = 1.0f;
@@ -226,6 +228,7 @@ TEST(Metal, RoughMetalNeverReflectsMoreThanSmooth) {
     RenderSettings rs;
     rs.width = rs.height = 16;
     rs.spp = 64;
+    rs.light_samples = 0;
     Image smooth = render(furnace_sphere(m), rs);
     m.roughness = 0.7f;
     Image rough = render(furnace_sphere(m), rs);
