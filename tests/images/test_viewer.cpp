@@ -233,6 +233,19 @@ TEST(Viewer, ScriptedScreenshotMatchesRender) {
     d = diff_rgb(read_png(shot), reference(opts));
     EXPECT_LT(d.mean, MATCH_MEAN);
     EXPECT_LE(d.max, MATCH_MAX);
+
+    // So do the environment's options: a map (a bright band in the upper hemisphere), turned.
+    Image map{8, 4, std::vector<float>(8 * 4 * 4, 0.2f)};
+    for (uint32_t i = 0; i < 3; ++i) map.rgba[4 * (8 + i)] = 20.0f;
+    std::string env = scratch("env.exr");
+    write_exr(env, map);
+    opts = " --env " + env + " --env-rotate 30 --env-intensity 0.5";
+    r = shell(x.env() + DRT_BINARY + " view " + scene + view_args + opts +
+              " --frames 3 --screenshot " + shot);
+    ASSERT_EQ(r.code, 0) << r.err;
+    d = diff_rgb(read_png(shot), reference(opts));
+    EXPECT_LT(d.mean, MATCH_MEAN);
+    EXPECT_LE(d.max, MATCH_MAX);
 }
 
 // One interactive session driven by xdotool, as a person would use it.
