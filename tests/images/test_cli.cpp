@@ -183,6 +183,41 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refused("", out);
 }
 
+TEST(Cli, EnvironmentMapsFromExrAndHdrAgreeAndScaleWithTheIntensity) {
+    // The same 4 x 2 map as OpenEXR and as Radiance RGBE (flat scanlines, values exact in
+    // RGBE: m 2^(e - 136) with m = 128 gives 2^(e - 129)): the renders are the same bytes.
+    // --env-intensity 2 doubles every sample exactly (powers of two), so the image doubles.
+    const float values[8] = {1.0f, 2.0f, 0.5f, 4.0f, 0.25f, 0.5f, 1.0f, 0.125f};
+    Image map{4, 2, std::vector<float>(32, 1.0f)};
+    std::string hdr_bytes = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n";
+    for (int k = 0; k < 8; ++k) {
+        int e = int(std::lround(std::log2(values[k]))) + 129;
+        for (int c = 0; c < 3; ++c) map.rgba[4 * k + c] = values[k];
+        hdr_bytes += std::string{char(128), char(128), char(128), char(e)};
+    }
+    std::string exr = scratch("map.exr"), hdr = scratch("map.hdr");
+    write_exr(exr, map);
+    std::ofstream(hdr, std::ios::binary) << hdr_bytes;
+    std::string scene = data + "valid/Box.gltf --spp 4 --width 16 --height 12 --validate";
+    std::string a = scratch("env_exr.exr"), b = scratch("env_hdr.exr"), c = scratch("env_x2.exr");
+    ASSERT_EQ(drt("render " + scene + " --env " + exr + " --env-rotate 20 --out " + a).code, 0);
+    CliRun r = drt("render " + scene + " --env " + hdr + " --env-rotate 20 --out " + b);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "") << "an environment is a light: no warning";
+    ASSERT_EQ(drt("render " + scene + " --env " + hdr + " --env-rotate 20 --env-intensity 2 "
+                  "--out " + c).code, 0);
+    Image ia = read_exr(a), ib = read_exr(b), ic = read_exr(c);
+    ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+    double sum = 0;
+    for (size_t i = 0; i < ia.rgba.size(); ++i) {
+        if (i % 4 == 3) continue;
+        EXPECT_EQ(ia.rgba[i], ib.rgba[i]) << i;
+        EXPECT_NEAR(ic.rgba[i], 2.0f * ia.rgba[i], 1e-6f * ia.rgba[i]) << i;
+        sum += ia.rgba[i];
+    }
+    EXPECT_GT(sum, 0.0);
+}
+
 TEST(Cli, StatsJsonHasTheContractFields) {
     std::string out = scratch("stats.exr"), stats = scratch("stats.json");
     CliRun r = drt("render " + data + "valid/Box.gltf --spp 4 --width 16 --height 8 --out " + out +
