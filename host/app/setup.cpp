@@ -10,8 +10,9 @@
 
 namespace drt {
 
-// Map pixels drt accepts (8192 x 8192): 1 GiB of texels, past what a map needs to be sharp.
-constexpr uint64_t MAX_ENV_PIXELS = uint64_t(1) << 26;
+// Map pixels drt accepts: 2^25, an "8K" map of 8192 x 4096 (512 MiB of texels on the device,
+// about three times that on the host while the tables are built).
+constexpr uint64_t MAX_ENV_PIXELS = uint64_t(1) << 25;
 
 static bool ends_with(const std::string& s, const std::string& tail) {
     if (s.size() < tail.size()) return false;
@@ -29,7 +30,7 @@ static EnvironmentMap load_environment_map(const Options& o) {
     else throw Error("--env wants an OpenEXR (.exr) or Radiance (.hdr) file, got '" + o.env + "'");
     if (im.width == 0 || im.height == 0 || uint64_t(im.width) * im.height > MAX_ENV_PIXELS)
         throw Error("--env " + o.env + ": " + std::to_string(im.width) + " x " +
-                    std::to_string(im.height) + " pixels, drt takes 1 to 2^26");
+                    std::to_string(im.height) + " pixels, drt takes 1 to 2^25");
     EnvironmentMap map;
     map.width = im.width;
     map.height = im.height;
