@@ -160,6 +160,12 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     // The environment's options (README, "Command line").
     expect_refused("render " + ok + " --env /nonexistent/sky.exr" + tail, out);
     expect_refused("render " + ok + " --env " + data + "valid/Box.gltf" + tail, out);
+    for (float bad : {-1.0f, NAN, INFINITY}) { // a map's pixels: finite and non-negative
+        Image map{2, 1, {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, bad, 1.0f, 1.0f}};
+        std::string file = scratch("bad_pixel.exr");
+        write_exr(file, map);
+        expect_refused("render " + ok + " --env " + file + tail, out);
+    }
     for (const char* name : {"fake.exr", "fake.hdr"}) {
         std::string fake = scratch(name);
         std::ofstream(fake) << "not an image\n";
