@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -82,7 +84,11 @@ Image read_exr(const std::string& path) {
 
 Image read_hdr(const std::string& path) {
     int w = 0, h = 0, n = 0;
-    if (!stbi_is_hdr(path.c_str())) throw Error("cannot read " + path + ": not a Radiance .hdr file");
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error("cannot read " + path + ": " + std::strerror(errno));
+    const bool hdr = stbi_is_hdr_from_file(f);
+    std::fclose(f);
+    if (!hdr) throw Error("cannot read " + path + ": not a Radiance .hdr file");
     float* data = stbi_loadf(path.c_str(), &w, &h, &n, 4);
     if (!data) throw Error("cannot read " + path + ": " + stbi_failure_reason());
     Image image{static_cast<uint32_t>(w), static_cast<uint32_t>(h),
