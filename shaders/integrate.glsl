@@ -1,5 +1,6 @@
 // integrate.glsl — the path tracer: radiance along one camera ray (Kajiya 1986), with
-// next-event estimation at diffuse and rough-metal vertices combined with BSDF sampling by
+// next-event estimation (area lights, punctual lights, the environment: environment.glsl) at
+// diffuse and rough-metal vertices combined with BSDF sampling by
 // multiple importance sampling (Veach 1997, power heuristic), perfect mirrors and glass
 // followed by their sampled direction only, and Russian roulette (unbiased: survivors are
 // divided by the survival probability). `max_bounces` counts scattering events (docs/conventions.md,
@@ -135,8 +136,8 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 
 // Direct light at a vertex whose lobe is diffuse or fuzzy metal: LIGHT_SAMPLES area-light
 // samples, one environment sample (when the environment emits) and every punctual light, each
-// with a shadow ray. Both lobes sample their directions
-// with weight = albedo, so f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
+// with a shadow ray. Both lobes sample their directions with weight = albedo, so
+// f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
 // diffuse, fuzz_pdf about the mirror direction for metal (materials.glsl). n is the shading
 // normal and ng the geometric normal, both facing the viewer. With n light samples, MIS weighs
 // the light strategy by n * pdf (Veach 9.2.4). Directions are judged against the shading
@@ -166,7 +167,7 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
                          (float(LIGHT_SAMPLES) * ls.pdf);
-            else if (k < lit)
+            else if (k < lit) // path_vertex's miss takes the complementary weight
                 weight = power_heuristic(ls.pdf, bsdf_pdf) / ls.pdf;
             bool usable = k < area ? ls.pdf > 0.0
                           : k < lit ? ls.pdf > 0.0 && max3(ls.radiance) > 0.0
@@ -210,7 +211,11 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     rays++;
     if (!trace_closest(ray, 0.0, FAR, path.from, hit)) {
         if (HAS_ENV_LIGHT) {
-            // The environment, weighed against the sample direct_light() would have taken.
+            // The environment, weighed against the sample direct_light() would have taken
+            // (environment_pdf at the previous vertex's normal). The two weights sum to 1
+            // wherever both densities are positive; where only one is (a metal's fuzz lobe
+            // misses part of the cosine lobe, a black pixel of a map), that strategy alone
+            // counts with weight 1, so the sum stays unbiased (Veach 9.2).
             vec3 Le = env_radiance(ray.dir);
             if (!path.specular && LIGHT_SAMPLES > 0u)
                 Le *= power_heuristic(path.prev_pdf, environment_pdf(path.prev_n, ray.dir));
