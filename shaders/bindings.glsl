@@ -24,6 +24,8 @@ const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 const bool HAS_TEXTURES = (FEATURES & FEATURE_TEXTURES) != 0u;
 const bool HAS_NORMAL_MAPS = (FEATURES & FEATURE_NORMAL_MAPS) != 0u;
 const bool HAS_ALPHA = (FEATURES & FEATURE_ALPHA) != 0u;
+const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
+const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals_ubo; };
 // The per-render constants, copied once from the uniform buffer by load_globals(), the first
@@ -46,6 +48,8 @@ DRT_TABLE(BINDING_LIGHTS, light_texels);
 DRT_TABLE(BINDING_PUNCTUAL, punctual_texels);
 DRT_TABLE(BINDING_MOTION_TRACKS, track_texels);
 DRT_TABLE(BINDING_MOTION_KEYS, key_texels);
+DRT_TABLE(BINDING_ENV_TEXELS, env_texels);
+layout(binding = BINDING_ENV_CDF, r32ui) uniform readonly restrict uimageBuffer env_cdf_texels;
 DRT_TABLE(BINDING_TEXTURES, texture_texels);
 DRT_TABLE(BINDING_MATERIAL_TEXTURES, material_texture_texels);
 DRT_TABLE(BINDING_ATTRIBUTES, attribute_texels);
@@ -154,6 +158,10 @@ const uint ATTRIBUTE_TANGENT = 6u;
 
 // One RGBA8 texel of the images buffer.
 vec4 image_texel(uint i) { return unpackUnorm4x8(imageLoad(image_texels, int(i)).x); }
+// Environment map pixel i (rgb radiance, w its pdf over the unit square) and cdf entry i
+// (environment.glsl).
+vec4 env_texel(uint i) { return uintBitsToFloat(DRT_TEXEL(env_texels, ENV_TEXELS, i, 0u)); }
+float env_cdf_at(uint i) { return uintBitsToFloat(imageLoad(env_cdf_texels, int(i)).x); }
 
 // Loops on lavapipe. llvmpipe runs a subgroup's invocations as the lanes of SIMD registers
 // and does not branch around code: both sides of every `if` run, masked, and a loop runs until

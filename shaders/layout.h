@@ -45,12 +45,15 @@ DRT_CONST uint BINDING_ACCUM = 9;      // uvec4[ACCUM_UVEC4S_PER_PIXEL * pixels]
 DRT_CONST uint BINDING_STATS = 10;     // uint[]: ray counters (see STAT_*)
 DRT_CONST uint BINDING_MOTION_TRACKS = 11; // MotionTrack[] (texels): each moving node's keys
 DRT_CONST uint BINDING_MOTION_KEYS = 12;   // MotionKey[] (texels): the keys of all tracks
-// 13-15: the environment map's (another branch); a 16-byte placeholder each until it lands.
-DRT_CONST uint BINDING_TEXTURES = 16;  // TextureInfo[] (texels): each glTF texture's image, sampler
-DRT_CONST uint BINDING_TEXELS = 17;    // uint[] (R32UI texels): all images' RGBA8 texels, packed
-DRT_CONST uint BINDING_MATERIAL_TEXTURES = 18; // MaterialTextures[] (texels), by material
-DRT_CONST uint BINDING_ATTRIBUTES = 19; // TriangleAttributes[] (texels), by triangle
-DRT_CONST uint BINDING_COUNT = 20;
+// The environment map (shaders/environment.glsl, host/render/environment.cpp): one texel a
+// map pixel (rgb radiance, w the pixel's pdf over [0,1]^2), and its cdfs as R32UI float bits.
+DRT_CONST uint BINDING_ENV_TEXELS = 13; // vec4[width * height], texel buffer, row 0 at +Y
+DRT_CONST uint BINDING_ENV_CDF = 14;    // float[(height + 1) + height * (width + 1)] (R32UI)
+DRT_CONST uint BINDING_TEXTURES = 15;  // TextureInfo[] (texels): each glTF texture's image, sampler
+DRT_CONST uint BINDING_TEXELS = 16;    // uint[] (R32UI texels): all images' RGBA8 texels, packed
+DRT_CONST uint BINDING_MATERIAL_TEXTURES = 17; // MaterialTextures[] (texels), by material
+DRT_CONST uint BINDING_ATTRIBUTES = 18; // TriangleAttributes[] (texels), by triangle
+DRT_CONST uint BINDING_COUNT = 19;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -63,7 +66,8 @@ DRT_CONST uint FEATURE_GLASS = 1u << 4;
 DRT_CONST uint FEATURE_THIN_LENS = 1u << 5;
 DRT_CONST uint FEATURE_MOTION = 1u << 6;
 DRT_CONST uint FEATURE_SHADING_NORMALS = 1u << 7;
-// Bits 8-9: the environment map's (another branch).
+DRT_CONST uint FEATURE_ENV_MAP = 1u << 8;   // the environment is an equirectangular map (--env)
+DRT_CONST uint FEATURE_ENV_LIGHT = 1u << 9; // the environment (map or uniform) emits: NEE + MIS
 DRT_CONST uint FEATURE_TEXTURES = 1u << 10;    // UVs, COLOR_0; base colour, metal-rough, emissive
 DRT_CONST uint FEATURE_NORMAL_MAPS = 1u << 11; // normalTexture in tangent space
 DRT_CONST uint FEATURE_ALPHA = 1u << 12;       // MASK / BLEND triangles: a test in traversal
@@ -303,7 +307,11 @@ struct SceneGlobals {
     uint seed;
     uint camera_motion; // MotionTrack of the camera's node, NONE when it does not move
     uint loop_probe;    // LOOP_PROBE_ITERATIONS
-    uint pad2;
+    uint env_width;     // environment map pixels (0: no map, the background is uniform)
+    uint env_height;
+    float env_cos;      // the map's rotation about +Y (--env-rotate): world = R_y local
+    float env_sin;
+    uint pad0;
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -438,6 +446,7 @@ DRT_CONST uint TEXTURE_INFO_TEXELS = 1;
 DRT_CONST uint MATERIAL_TEXTURES_TEXELS = 8;
 DRT_CONST uint SLOT_TEXELS = 2;
 DRT_CONST uint ATTRIBUTE_TEXELS = 9;
+DRT_CONST uint ENV_TEXELS = 1;
 
 #ifdef __cplusplus
 static_assert(sizeof(BvhNode) == 16 * NODE_TEXELS);
@@ -479,6 +488,7 @@ DRT_AT(MotionTrack, first, 0); DRT_AT(MotionTrack, count, 4);
 DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, strata, 132); DRT_AT(SceneGlobals, loop_probe, 152);
+DRT_AT(SceneGlobals, env_width, 156); DRT_AT(SceneGlobals, env_cos, 164);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
 DRT_AT(DispatchParams, count_base, 20); DRT_AT(DispatchParams, film_width, 32);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);

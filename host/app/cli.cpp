@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -76,7 +77,7 @@ int run_render(const Options& o) {
     auto t = Clock::now();
     Scene scene = load_scene(o);
     const bool identified = piece || o.checkpoint || !o.resume.empty();
-    const std::string hash = identified ? scene_hash(o.scene) : "";
+    const std::string hash = identified ? content_hash(o) : "";
     st.seconds_load = since(t);
     const RenderSettings settings = render_settings(o, scene);
     t = Clock::now();
@@ -248,6 +249,10 @@ int run_info(const Options& o) {
                 c.focus_distance, c.shutter_open, c.shutter_close);
     std::printf("background   (%g, %g, %g)\n", scene.background.x, scene.background.y,
                 scene.background.z);
+    if (scene.environment.width > 0)
+        std::printf("environment  %u x %u map, turned %g degrees about +Y\n",
+                    scene.environment.width, scene.environment.height,
+                    scene.environment.rotation * 180.0 / M_PI);
     std::printf("animations   %u moving %u nodes\n", scene.animation_count, scene.animated_nodes);
     std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", scene.bounds_lo.x,
                 scene.bounds_lo.y, scene.bounds_lo.z, scene.bounds_hi.x, scene.bounds_hi.y,

@@ -107,6 +107,19 @@ std::string scene_hash(const std::string& path) {
     return h.hex();
 }
 
+std::string content_hash(const Options& o) {
+    const std::string scene = scene_hash(o.scene);
+    if (o.env.empty() && !o.background && o.env_rotate == 0.0f && o.env_intensity == 1.0f)
+        return scene;
+    Fnv1a h;
+    h.add(scene.data(), scene.size());
+    if (!o.env.empty()) add_file(h, read_all(o.env));
+    h.add(&o.env_rotate, sizeof(o.env_rotate));
+    h.add(&o.env_intensity, sizeof(o.env_intensity));
+    if (o.background) h.add(o.background->data(), sizeof(float) * 3);
+    return h.hex();
+}
+
 std::string camera_pose_hash(const gpu::SceneGlobals& g) {
     Fnv1a h;
     for (const glm::vec4* v :

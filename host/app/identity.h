@@ -4,6 +4,7 @@
 // the settings a partial's header (image/partial.h).
 #pragma once
 
+#include "app/options.h"
 #include "image/partial.h"
 #include "layout.h"
 #include "render/renderer.h"
@@ -20,6 +21,10 @@ class Context;
 // glTF JSON names in "buffers" and "images" (data: URIs are in the file already), each
 // preceded by its length. Content only: the same scene at another path hashes the same.
 std::string scene_hash(const std::string& path);
+// What a render's pixels depend on besides its settings: scene_hash of the scene, and, when
+// given, the environment options (--env's file, --env-rotate, --env-intensity, --background),
+// so that pieces lit differently never merge. Equal to scene_hash without them.
+std::string content_hash(const Options& o);
 
 // FNV-1a of the camera's words in the kernels' constants (frame, field of view, aspect,
 // lens, shutter, motion track): the exact camera, moved by the viewer or not.

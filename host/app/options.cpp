@@ -22,6 +22,8 @@ std::string usage() {
            "             [--exposure EV] [--device SUBSTRING] [--validate]\n"
            "             [--sample-range A:B] [--region X0,Y0,X1,Y1] [--checkpoint SECONDS]\n"
            "             [--resume IMAGE.partial.exr]\n"
+           "             [--env MAP.exr|MAP.hdr] [--env-rotate DEG] [--env-intensity K]\n"
+           "             [--background R,G,B]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n"
            "  drt merge  PARTIAL.exr... --out IMAGE.exr [--png P] [--stats S] [--exposure EV]\n"
@@ -91,6 +93,25 @@ std::string checkpoint_path(const std::string& out) {
     if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0)
         return out.substr(0, out.size() - ext.size()) + ".partial.exr";
     return out + ".partial.exr";
+}
+
+// "R,G,B": three numbers in [0, MAX_RADIANCE].
+static std::array<float, 3> parse_rgb(const std::string& option, const std::string& value) {
+    std::array<float, 3> rgb{};
+    size_t start = 0;
+    for (int c = 0; c < 3; ++c) {
+        size_t comma = value.find(',', start);
+        if ((c < 2) != (comma != std::string::npos))
+            throw Error(option + " wants three numbers R,G,B, got '" + value + "'");
+        std::string part = value.substr(start, c < 2 ? comma - start : std::string::npos);
+        char* end = nullptr;
+        float v = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0f || v > MAX_RADIANCE)
+            throw Error(option + " wants three numbers R,G,B in [0, 1e9], got '" + value + "'");
+        rgb[c] = v;
+        start = comma + 1;
+    }
+    return rgb;
 }
 
 Options parse_options(int argc, char** argv) {
@@ -163,6 +184,11 @@ Options parse_options(int argc, char** argv) {
             o.checkpoint = parse_float(a, value(), 0.0f, 1e6f);
         } else if (a == "--resume")
             o.resume = value();
+        else if (a == "--env") o.env = value();
+        else if (a == "--env-rotate") o.env_rotate = parse_float(a, value(), -3600.0f, 3600.0f);
+        else if (a == "--env-intensity")
+            o.env_intensity = parse_float(a, value(), 0.0f, MAX_RADIANCE);
+        else if (a == "--background") o.background = parse_rgb(a, value());
         else if (a == "--sampler") {
             std::string s = value();
             if (s == "random")
@@ -212,6 +238,8 @@ Options parse_options(int argc, char** argv) {
                         "16, ...), got " +
                         std::to_string(o.spp));
     }
+    if (!o.env.empty() && o.background)
+        throw Error("--env and --background both set the environment: give one");
     if (o.command == "view" && o.screenshot.empty() != (o.frames == 0) && !o.screenshot.empty())
         throw Error("--screenshot needs --frames N");
     return o;

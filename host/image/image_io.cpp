@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -77,6 +79,21 @@ Image read_exr(const std::string& path) {
     } catch (const std::exception& e) {
         throw Error("cannot read " + path + ": " + e.what());
     }
+}
+
+Image read_hdr(const std::string& path) {
+    int w = 0, h = 0, n = 0;
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error("cannot read " + path + ": " + std::strerror(errno));
+    const bool hdr = stbi_is_hdr_from_file(f);
+    std::fclose(f);
+    if (!hdr) throw Error("cannot read " + path + ": not a Radiance .hdr file");
+    float* data = stbi_loadf(path.c_str(), &w, &h, &n, 4);
+    if (!data) throw Error("cannot read " + path + ": " + stbi_failure_reason());
+    Image image{static_cast<uint32_t>(w), static_cast<uint32_t>(h),
+                std::vector<float>(data, data + size_t(w) * h * 4)};
+    stbi_image_free(data);
+    return image;
 }
 
 uint8_t to_srgb8(float linear, float exposure) {

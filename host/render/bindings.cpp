@@ -17,7 +17,8 @@ std::vector<VkDescriptorType> render_bindings() {
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
                        gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
-                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_ATTRIBUTES})
+                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_ATTRIBUTES, gpu::BINDING_ENV_TEXELS,
+                       gpu::BINDING_ENV_CDF})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
 }
@@ -75,6 +76,8 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_PUNCTUAL] = texels(ctx, flat.punctual, "punctual lights");
     b[gpu::BINDING_MOTION_TRACKS] = texels(ctx, flat.tracks, "motion tracks");
     b[gpu::BINDING_MOTION_KEYS] = texels(ctx, flat.keys, "motion keys");
+    b[gpu::BINDING_ENV_TEXELS] = texels(ctx, flat.env_texels, "environment map");
+    b[gpu::BINDING_ENV_CDF] = texels(ctx, flat.env_cdf, "environment cdfs");
     b[gpu::BINDING_TEXTURES] = texels(ctx, flat.textures, "textures");
     b[gpu::BINDING_TEXELS] = texels(ctx, flat.texels, "texture images");
     b[gpu::BINDING_MATERIAL_TEXTURES] = texels(ctx, flat.material_textures, "material textures");

@@ -10,7 +10,7 @@ namespace drt {
 // Bits 8 and 9 belong to the environment map (another branch); they are never set here.
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
-    "motion",  "shading-normals", "bit-8",       "bit-9",    "textures",    "normal-maps",
+    "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
     "alpha"};
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
@@ -49,6 +49,13 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;
     if (!flat.tracks.empty() && globals.shutter_close > globals.shutter_open)
         f |= gpu::FEATURE_MOTION;
+    // A map is a light (NEE + MIS). A uniform background is not: the best density for it at a
+    // diffuse vertex is cos / pi, which BSDF sampling already draws, so a light sample of it
+    // only duplicates the BSDF's (twice the rays for half the variance; measured 1.4x less
+    // variance for 1.8x the time on lavapipe, 0.76x the efficiency), and at a metal vertex the
+    // lobe's own density is the better one. environment.glsl keeps the uniform case (it runs
+    // when DRT_ALL_FEATURES compiles the environment in); both are unbiased.
+    if (!flat.env_texels.empty()) f |= gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT;
     return f;
 }
 

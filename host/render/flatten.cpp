@@ -3,6 +3,7 @@
 // orders them (the lights need the geometry records, the BVH the motion).
 #include "render/flatten.h"
 
+#include "render/environment.h"
 #include "render/geometry.h"
 #include "render/lights.h"
 #include "render/materials.h"
@@ -39,6 +40,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.texels = std::move(textures.texels);
     f.material_textures = std::move(textures.materials);
     f.attributes = std::move(textures.attributes);
+    pack_environment(scene.environment, f);
     return f;
 }
 

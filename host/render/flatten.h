@@ -32,6 +32,11 @@ struct FlatScene {
     std::vector<uint32_t> texels;
     std::vector<gpu::MaterialTextures> material_textures;
     std::vector<gpu::TriangleAttributes> attributes;
+    // The environment map (render/environment.h): rgb and pdf per pixel, then its cdfs; both
+    // empty when the background is uniform.
+    std::vector<glm::vec4> env_texels;
+    std::vector<float> env_cdf;
+    uint32_t env_width = 0, env_height = 0;
     Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
 };
 

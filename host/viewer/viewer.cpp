@@ -315,7 +315,7 @@ void Viewer::save_partial(const std::string& path) {
                     now.spp);
         return;
     }
-    Partial p{identify_render(o_.scene, scene_hash(o_.scene), o_.camera, now, r.globals(), now.spp,
+    Partial p{identify_render(o_.scene, content_hash(o_), o_.camera, now, r.globals(), now.spp,
                               device_description(ctx_)),
               std::move(film)};
     p.info.seconds_render = r.device_seconds();

@@ -47,8 +47,13 @@ const Case CASES[] = {
          s.triangles[0].motion = 0;
      }},
     {gpu::FEATURE_SHADING_NORMALS, [](Scene& s) { s.triangles[0].has_normals = true; }},
-    {1u << 8, nullptr}, // bits 8 and 9: the environment map's (another branch)
-    {1u << 9, nullptr},
+    // A map is a light too: it sets both environment bits.
+    {gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT,
+     [](Scene& s) {
+         s.environment.width = 2, s.environment.height = 1;
+         s.environment.radiance = {glm::vec3(1.0f), glm::vec3(0.0f)};
+     }},
+    {gpu::FEATURE_ENV_LIGHT, nullptr}, // only with a map (above): a uniform background is not
     {gpu::FEATURE_TEXTURES,
      [](Scene& s) { // vertex colours alone need the texture code (COLOR_0 x base colour)
          s.attributes.push_back({});
@@ -66,6 +71,7 @@ const Case CASES[] = {
     {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
+// (env-map's case sets env-light as well; the count still matches one case per bit.)
 
 uint32_t features_of(const Scene& s) {
     FlatScene flat = flatten(s);
@@ -99,6 +105,9 @@ TEST(Features, UnusedMaterialsAndAStillShutterCostNothing) {
     s.materials.push_back(metal);
     s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
     s.triangles[0].motion = 0;
+    // Nor does a uniform background: BSDF sampling already draws the best density for it
+    // (features.cpp), so it is not sampled as a light.
+    s.background = glm::vec3(0.0f, 0.5f, 0.0f);
     EXPECT_EQ(features_of(s), 0u);
 }
 

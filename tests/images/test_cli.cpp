@@ -34,6 +34,12 @@ TEST_P(ValidSample, Renders) {
     EXPECT_EQ(im.width, 24u);
     EXPECT_EQ(im.height, 16u);
     for (float v : im.rgba) ASSERT_TRUE(std::isfinite(v));
+    // None of these has a light: the white environment lights it (docs/conventions.md,
+    // "Background"), so the image is not black, and the warning says so.
+    double sum = 0;
+    for (size_t i = 0; i < im.rgba.size(); i += 4) sum += im.rgba[i] + im.rgba[i + 1] + im.rgba[i + 2];
+    EXPECT_GT(sum, 0.0) << "a black image";
+    EXPECT_NE(r.err.find("no light"), std::string::npos) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -108,17 +114,78 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refusal("render " + ok + " --width 0" + tail, out);
     expect_refusal("render " + ok + " --height 99999" + tail, out);
     expect_refusal("render " + ok + " --sampler fancy" + tail, out);
-    // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold.
-    expect_refusal("render " + ok + " --width 16384 --height 16384" + tail, out);
+    // 16384^2 pixels need 8 GiB of accumulation: more than a storage buffer may hold. (A
+    // black background: Triangle.gltf has no light, and its warning would be a second line.)
+    expect_refusal("render " + ok + " --background 0,0,0 --width 16384 --height 16384" + tail, out);
     expect_refusal("render " + ok + " --sampler regular --spp 8" + tail, out);
     expect_refusal("render " + ok + " --max-bounces 100000" + tail, out);
     expect_refusal("render " + ok + " --camera nosuchcamera" + tail, out);
-    expect_refusal("render " + ok + " --device nosuchdevice" + tail, out);
+    expect_refusal("render " + ok + " --background 0,0,0 --device nosuchdevice" + tail, out);
+    // The environment's options (README, "Command line").
+    expect_refusal("render " + ok + " --env /nonexistent/sky.exr" + tail, out);
+    expect_refusal("render " + ok + " --env " + data + "valid/Box.gltf" + tail, out);
+    for (float bad : {-1.0f, NAN, INFINITY}) { // a map's pixels: finite and non-negative
+        Image map{2, 1, {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, bad, 1.0f, 1.0f}};
+        std::string file = cli_scratch("bad_pixel.exr");
+        write_exr(file, map);
+        expect_refusal("render " + ok + " --env " + file + tail, out);
+    }
+    for (const char* name : {"fake.exr", "fake.hdr"}) {
+        std::string fake = cli_scratch(name);
+        std::ofstream(fake) << "not an image\n";
+        expect_refusal("render " + ok + " --env " + fake + tail, out);
+        expect_refusal("render " + ok + " --env " + fake + " --background 1,1,1" + tail, out);
+    }
+    expect_refusal("render " + ok + " --env-rotate north" + tail, out);
+    expect_refusal("render " + ok + " --env-rotate 1e9" + tail, out);
+    expect_refusal("render " + ok + " --env-intensity -1" + tail, out);
+    expect_refusal("render " + ok + " --env-intensity" + tail, out);
+    expect_refusal("render " + ok + " --background 1,2" + tail, out);
+    expect_refusal("render " + ok + " --background 1,2,3,4" + tail, out);
+    expect_refusal("render " + ok + " --background 1,x,3" + tail, out);
+    expect_refusal("render " + ok + " --background -1,0,0" + tail, out);
+    expect_refusal("render " + ok + " --background 1,,3" + tail, out);
+    expect_refusal("render " + ok + " --background nan,0,0" + tail, out);
     expect_refusal("render " + ok + " --frobnicate" + tail, out);
     expect_refusal("render " + ok, out); // no --out
     expect_refusal("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");
     expect_refusal("paint " + ok + tail, out);
     expect_refusal("", out);
+}
+
+TEST(Cli, EnvironmentMapsFromExrAndHdrAgreeAndScaleWithTheIntensity) {
+    // The same 4 x 2 map as OpenEXR and as Radiance RGBE (flat scanlines, values exact in
+    // RGBE: m 2^(e - 136) with m = 128 gives 2^(e - 129)): the renders are the same bytes.
+    // --env-intensity 2 doubles every sample exactly (powers of two), so the image doubles.
+    const float values[8] = {1.0f, 2.0f, 0.5f, 4.0f, 0.25f, 0.5f, 1.0f, 0.125f};
+    Image map{4, 2, std::vector<float>(32, 1.0f)};
+    std::string hdr_bytes = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n";
+    for (int k = 0; k < 8; ++k) {
+        int e = int(std::lround(std::log2(values[k]))) + 129;
+        for (int c = 0; c < 3; ++c) map.rgba[4 * k + c] = values[k];
+        hdr_bytes += std::string{char(128), char(128), char(128), char(e)};
+    }
+    std::string exr = cli_scratch("map.exr"), hdr = cli_scratch("map.hdr");
+    write_exr(exr, map);
+    std::ofstream(hdr, std::ios::binary) << hdr_bytes;
+    std::string scene = data + "valid/Box.gltf --spp 4 --width 16 --height 12 --validate";
+    std::string a = cli_scratch("env_exr.exr"), b = cli_scratch("env_hdr.exr"), c = cli_scratch("env_x2.exr");
+    ASSERT_EQ(run_drt("render " + scene + " --env " + exr + " --env-rotate 20 --out " + a).code, 0);
+    CliRun r = run_drt("render " + scene + " --env " + hdr + " --env-rotate 20 --out " + b);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "") << "an environment is a light: no warning";
+    ASSERT_EQ(run_drt("render " + scene + " --env " + hdr + " --env-rotate 20 --env-intensity 2 "
+                  "--out " + c).code, 0);
+    Image ia = read_exr(a), ib = read_exr(b), ic = read_exr(c);
+    ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+    double sum = 0;
+    for (size_t i = 0; i < ia.rgba.size(); ++i) {
+        if (i % 4 == 3) continue;
+        EXPECT_EQ(ia.rgba[i], ib.rgba[i]) << i;
+        EXPECT_NEAR(ic.rgba[i], 2.0f * ia.rgba[i], 1e-6f * ia.rgba[i]) << i;
+        sum += ia.rgba[i];
+    }
+    EXPECT_GT(sum, 0.0);
 }
 
 TEST(Cli, StatsJsonHasTheContractFields) {
@@ -155,7 +222,9 @@ TEST(Cli, InfoListsTexturesAndSaysOnceThatOcclusionIsNotUsed) {
     std::ofstream(path) << gltf;
     CliRun r = run_drt("info " + path);
     EXPECT_EQ(r.code, 0);
-    EXPECT_EQ(r.err, "");
+    // Not a warning (the one warning line is the missing light's: Box has none).
+    EXPECT_EQ(r.err.find("occlusion"), std::string::npos) << r.err;
+    EXPECT_LE(count_lines(r.err), 1) << r.err;
     const std::stringstream o(r.out);
     for (const char* want : {"textures     1 used", "211 x 211, bilinear", "used by",
                              ".baseColor", "occlusionTexture not used", "features"})
