@@ -145,10 +145,12 @@ timeout 60 sh -c 'until sinfo -h -o %t 2>/dev/null | grep -qx idle; do sleep 0.5
 }
 say "cluster up (ports $ctld_port, $slurmd_port)"
 
-# The render: 4 pieces of 32 samples, each a few seconds on lavapipe.
+# The render: 4 pieces of 128 samples, each about a second on lavapipe (3 s unsplit): long
+# enough that piece 2 is still rendering when the script sees its first checkpoint (passes
+# grow by doubling, so the last is about half a piece), on an idle machine as on a loaded one.
 scene="$SRC/scenes/default.gltf"
 opts=(--width 96 --height 64 --max-bounces 3 --seed 5)
-spp=128
+spp=512
 "$DRT" render "$scene" "${opts[@]}" --spp $spp --out "$T/out/unsplit.exr"
 say "unsplit render done"
 
