@@ -1,6 +1,8 @@
 // layout.h — every struct, binding number and feature bit shared by the C++ host and the
 // GLSL kernels, written once (after nvpro-samples' host_device.h). C++ includes it inside
-// namespace drt::gpu with GLM types; GLSL includes it as is.
+// namespace drt::gpu with GLM types; GLSL includes it as is. It is longer than a file of one
+// concept should be on purpose: one definition of the interface, so that no record, binding
+// or constant can differ between the host and the device.
 //
 // Rules that keep the two sides identical under std430:
 //  - vec3 is always followed by a 4-byte scalar, so each (vec3, scalar) pair fills 16 bytes;

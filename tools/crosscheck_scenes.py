@@ -5,7 +5,7 @@ spheres, punctual lights, a camera, a background) and converted twice: to glTF w
 gltf_builder.py (what drt reads) and to a Mitsuba 3 scene dict (to_mitsuba). Nothing here parses
 arbitrary glTF; the two renderers see the same numbers.
 
-Conventions of the conversion (DESIGN.md on drt's side, Mitsuba 3's plugin docs on the other):
+Conventions of the conversion (docs/conventions.md on drt's side, Mitsuba 3's plugin docs on the other):
 - diffuse (metallic 0) -> `twosided` `diffuse` (drt surfaces scatter on both sides);
 - perfect mirror (metallic 1, roughness 0) -> `twosided` `conductor` material "none",
   specular_reflectance = albedo; metallic m in (0,1) -> `twosided` `blendbsdf` weight m;

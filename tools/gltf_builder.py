@@ -1,5 +1,5 @@
 """gltf_builder.py — a small writer of glTF 2.0 files with embedded (data: URI) buffers, for the
-scenes drt ships and the scenes its tests generate. Follows DESIGN.md's conventions: spheres
+scenes drt ships and the scenes its tests generate. Follows docs/conventions.md: spheres
 and thin-lens/shutter parameters in `extras.drt`, lights via KHR_lights_punctual, emission via
 KHR_materials_emissive_strength, glass via KHR_materials_transmission / KHR_materials_ior.
 """

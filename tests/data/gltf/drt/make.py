@@ -2,7 +2,7 @@
 """make.py — writes drt's hand-written glTF test scenes (tests/data/gltf/drt/*.gltf, *.glb).
 
 Each scene is small and self-contained (buffers as data: URIs) and exercises one convention of
-DESIGN.md ("Scene conventions") or one way a file can be wrong. tests/host/test_gltf.cpp states
+docs/conventions.md ("Scene conventions") or one way a file can be wrong. tests/host/test_gltf.cpp states
 what each must load as. Run it from anywhere: python3 tests/data/gltf/drt/make.py
 """
 import base64
