@@ -13,9 +13,13 @@ const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
     "alpha"};
 
-uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
+bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
-    if (all && *all == '1') return (1u << gpu::FEATURE_COUNT) - 1u;
+    return all && *all == '1';
+}
+
+uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
+    if (all_features_forced()) return (1u << gpu::FEATURE_COUNT) - 1u;
     uint32_t f = 0;
     // Glass and metal only when a primitive uses them: an unused material costs nothing.
     auto uses = [&](uint32_t material) {

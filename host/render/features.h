@@ -16,6 +16,10 @@ namespace drt {
 // both). DRT_ALL_FEATURES=1 in the environment sets them all (tools/bench measures what
 // specialisation saves; every path stays correct, only slower).
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals);
+// Whether DRT_ALL_FEATURES=1 forces every bit: flatten() then packs the tables that code
+// reads even where the scene has nothing for them (texture slots, vertex attributes), so the
+// forced kernel renders the same image.
+bool all_features_forced();
 
 // The name of each bit, by bit position ("spheres", "thin-lens", ...), for drt info.
 extern const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES;

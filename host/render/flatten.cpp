@@ -4,6 +4,7 @@
 #include "render/flatten.h"
 
 #include "render/environment.h"
+#include "render/features.h"
 #include "render/geometry.h"
 #include "render/lights.h"
 #include "render/materials.h"
@@ -35,7 +36,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.normals = std::move(geometry.normals);
     f.spheres = std::move(geometry.spheres);
     f.punctual = pack_punctual_lights(scene, moving);
-    TextureTable textures = pack_textures(scene);
+    TextureTable textures = pack_textures(scene, all_features_forced());
     f.textures = std::move(textures.textures);
     f.texels = std::move(textures.texels);
     f.material_textures = std::move(textures.materials);

@@ -32,7 +32,7 @@ gpu::TextureSlot pack_slot(const TextureSlot& s) {
 
 } // namespace
 
-TextureTable pack_textures(const Scene& scene) {
+TextureTable pack_textures(const Scene& scene, bool complete) {
     TextureTable t;
     bool any_slot = false;
     std::vector<bool> used(scene.textures.size(), false);
@@ -43,7 +43,7 @@ TextureTable pack_textures(const Scene& scene) {
                 any_slot = true;
                 used[s->texture] = true;
             }
-    if (!any_slot && scene.attributes.empty()) return t;
+    if (!any_slot && scene.attributes.empty() && !complete) return t;
 
     std::map<uint32_t, uint32_t> image_offset;
     t.textures.resize(scene.textures.size(), gpu::TextureInfo{0, 0, 0, 0});
@@ -74,7 +74,7 @@ TextureTable pack_textures(const Scene& scene) {
                                pack_slot(m.metallic_roughness_texture),
                                pack_slot(m.emissive_texture), pack_slot(m.normal_texture)});
 
-    if (!scene.attributes.empty()) {
+    if (!scene.attributes.empty() || complete) {
         // By triangle, like the shading normals; a triangle without attributes reads UV 0,
         // colour 1 and no tangent.
         gpu::TriangleAttributes none{};

@@ -17,6 +17,7 @@ struct TextureTable {
     std::vector<gpu::TriangleAttributes> attributes;  // by triangle, or empty
 };
 
-TextureTable pack_textures(const Scene& scene);
+// `complete`: the slots and attributes even for a scene without textures (all_features_forced).
+TextureTable pack_textures(const Scene& scene, bool complete = false);
 
 } // namespace drt

@@ -41,6 +41,16 @@ static bool env_flag(const char* name) {
     return v && *v && std::strcmp(v, "0") != 0;
 }
 
+static bool layer_has_extension(const char* layer, const char* extension) {
+    uint32_t n = 0;
+    vkEnumerateInstanceExtensionProperties(layer, &n, nullptr);
+    std::vector<VkExtensionProperties> ext(n);
+    vkEnumerateInstanceExtensionProperties(layer, &n, ext.data());
+    for (auto& e : ext)
+        if (std::strcmp(e.extensionName, extension) == 0) return true;
+    return false;
+}
+
 static bool has_layer(const char* name) {
     uint32_t n = 0;
     vkEnumerateInstanceLayerProperties(&n, nullptr);
@@ -79,10 +89,24 @@ Context::Context(const ContextOptions& options) {
     ici.pApplicationInfo = &app;
     ici.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
     ici.ppEnabledExtensionNames = extensions.data();
+    const VkValidationFeatureEnableEXT sync = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = &sync;
     if (validation) {
         ici.enabledLayerCount = 1;
         ici.ppEnabledLayerNames = &layer;
         ici.pNext = &messenger_info; // also reports problems of vkCreate/DestroyInstance
+        if (options.synchronization_validation) {
+            if (!layer_has_extension(layer, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME))
+                throw Error("synchronization validation requested but the validation layer "
+                            "has no VK_EXT_validation_features");
+            extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+            ici.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+            ici.ppEnabledExtensionNames = extensions.data();
+            features.pNext = &messenger_info;
+            ici.pNext = &features;
+        }
     }
     check(vkCreateInstance(&ici, nullptr, &instance), "vkCreateInstance");
     if (validation) {

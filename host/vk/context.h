@@ -20,6 +20,10 @@ void check(VkResult result, const char* what);
 struct ContextOptions {
     std::string device; // substring of the device name; empty: DRT_DEVICE or the best device
     bool validation = false; // also switched on by DRT_VALIDATION=1
+    // With validation: the layer's synchronization validation too (VK_EXT_validation_features),
+    // which checks every barrier between the dispatches and copies of a submit (hazards such
+    // as a read after a write with no barrier between). Costly; one test turns it on.
+    bool synchronization_validation = false;
     std::vector<std::string> instance_extensions; // e.g. the window system's, for the viewer
     std::vector<std::string> device_extensions;
     // The viewer: makes its window's surface once the instance exists. The context then owns

@@ -1,0 +1,86 @@
+// test_validation.cpp — synchronization validation (the validation layer's check of every
+// barrier between dispatches and copies) on representative renders: the render kernel's
+// passes, the adaptive sampler's many dispatches a pass, and downloading the film between
+// passes as the progressive viewer and checkpoints do. The other tests run with the core
+// validation layer only (tests/shaders/harness.cpp); this one adds synchronization
+// validation for these few renders, where a missing barrier would show as a hazard. (Checked:
+// without the barrier after the counters' vkCmdFillBuffer in Renderer::pass this test fails
+// with SYNC-HAZARD-READ-AFTER-WRITE on binding 10.)
+#include "render/flatten.h"
+#include "render/renderer.h"
+#include "scene/gltf.h"
+#include "shaders/harness.h"
+#include "vk/context.h"
+
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+namespace drt::test {
+namespace {
+
+TEST(Validation, SynchronizationValidationFindsNoHazardInARender) {
+    vk::ContextOptions options;
+    options.validation = true;
+    options.synchronization_validation = true;
+    vk::Context ctx(options);
+    const int before = vk::Context::validation_messages();
+    // The default scene: every effect (area light, spheres, metal, glass, thin lens, motion).
+    Scene scene = load_gltf(std::string(DRT_SCENES) + "/default.gltf");
+    FlatScene flat = flatten(scene);
+    for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_ADAPTIVE}) {
+        RenderSettings rs;
+        rs.width = 24;
+        rs.height = 16;
+        rs.spp = 4;
+        rs.max_bounces = 3;
+        rs.sampler = sampler;
+        std::unique_ptr<Renderer> r = make_renderer(ctx, scene, flat, rs);
+        r->render(2);
+        EXPECT_FALSE(r->film().empty()); // a download between passes
+        r->render(2);
+        EXPECT_EQ(r->samples_done(), 4u);
+        EXPECT_GT(r->image()[0] + r->image()[4 * 100 + 1], -1.0f);
+    }
+    EXPECT_EQ(vk::Context::validation_messages() - before, 0);
+}
+
+} // namespace
+} // namespace drt::test
+
+namespace drt::test {
+namespace {
+
+// DRT_ALL_FEATURES=1 (tools/bench's "every feature compiled in" row) must render the scene,
+// not a black image: with every bit forced, the texture code reads material slots and vertex
+// attributes a scene without textures has none of, so flatten() packs neutral ones
+// (all_features_forced). Once it did not, and the row timed a black render.
+TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
+    Scene scene = load_gltf(std::string(DRT_SCENES) + "/default.gltf");
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 24;
+    rs.spp = 16;
+    rs.max_bounces = 3;
+    auto mean = [&](bool forced) {
+        if (forced) ::setenv("DRT_ALL_FEATURES", "1", 1);
+        FlatScene flat = flatten(scene);
+        std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
+        const bool all = r->features() == (1u << gpu::FEATURE_COUNT) - 1u;
+        ::unsetenv("DRT_ALL_FEATURES");
+        EXPECT_EQ(all, forced);
+        r->render(rs.spp);
+        double sum = 0.0;
+        for (float v : r->image()) sum += v;
+        return sum;
+    };
+    const double specialised = mean(false), forced = mean(true);
+    ASSERT_GT(specialised, 0.0);
+    // The same estimators but for the order of a few branches: within a few per cent at 16
+    // spp over 768 pixels (the scene's mean is dominated by its lit walls).
+    EXPECT_NEAR(forced / specialised, 1.0, 0.05);
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+}
+
+} // namespace
+} // namespace drt::test
