@@ -47,6 +47,21 @@ std::string shown(const std::string& s) {
     return "'" + q + (s.size() > 60 ? "...'" : "'");
 }
 
+// An exception's text as the one printable line drt's errors are: OpenEXR quotes names from
+// the file in its messages, bytes and newlines included (fuzz_partial found one). Other bytes
+// become '?', and the line ends after 300 characters.
+std::string one_line(const char* what) {
+    std::string q;
+    for (const char* c = what; *c && q.size() < 300; ++c) {
+        const unsigned char u = static_cast<unsigned char>(*c);
+        q += (u == '\n' || u == '\r' || u == '\t') ? ' ' : (u >= 0x20 && u < 0x7f) ? *c : '?';
+    }
+    if (*what && std::strlen(what) > 300) q += "...";
+    while (!q.empty() && q.back() == ' ')
+        q.pop_back();
+    return q;
+}
+
 bool printable(const std::string& s) {
     return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c < 0x7f; });
 }
@@ -362,7 +377,7 @@ void write_partial(const std::string& path, const Partial& p) {
     } catch (const std::exception& e) {
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        throw Error("cannot write " + path + ": " + e.what());
+        throw Error("cannot write " + path + ": " + one_line(e.what()));
     }
     commit_temporary(tmp, path);
 }
@@ -378,7 +393,7 @@ static Partial read_file(const std::string& path, const PartialLimits& limits, b
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
-        throw Error("cannot read " + path + ": " + e.what());
+        throw Error("cannot read " + path + ": " + one_line(e.what()));
     }
 }
 
@@ -398,7 +413,7 @@ Partial read_partial_memory(const void* data, size_t size, const std::string& na
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
-        throw Error("cannot read " + name + ": " + e.what());
+        throw Error("cannot read " + name + ": " + one_line(e.what()));
     }
 }
 

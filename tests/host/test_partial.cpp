@@ -237,6 +237,21 @@ TEST(Partial, CutOrFlippedBytesNeverCrash) {
     }
 }
 
+// fuzz_partial's find (tests/data/partial/fuzz/): a channel whose name holds a newline and
+// binary bytes, which OpenEXR quotes in its "pixel type ... is invalid" message. The refusal
+// must still be one printable line.
+TEST(Partial, FuzzerReproducersAreRefusedInOnePrintableLine) {
+    for (const char* name : {"multiline_exr_error.exr"}) {
+        const std::string err =
+            error_of(bytes_of(std::string(DRT_TEST_DATA) + "/partial/fuzz/" + name));
+        ASSERT_FALSE(err.empty()) << name << " was read";
+        EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+        for (char c : err)
+            EXPECT_TRUE(c >= 0x20 && c < 0x7f) << name << ": " << err;
+        EXPECT_LE(err.size(), 400u) << err;
+    }
+}
+
 TEST(Coverage, GapsAndOverlapsAreNamedWithTheirRegion) {
     const uint32_t W = 10, H = 6, N = 8;
     auto problems = [&](std::vector<Piece> pieces) { return coverage_problems(pieces, W, H, N); };
