@@ -61,11 +61,16 @@ class Scene:
 
     # ---- description -------------------------------------------------------------------
     def material(self, name, base=(0.8, 0.8, 0.8), metallic=0.0, roughness=1.0, emission=None,
-                 strength=1.0, transmission=0.0, ior=None):
+                 strength=1.0, transmission=0.0, ior=None, texture=None):
+        """texture: rows (row 0 at the top) of 8-bit sRGB (r, g, b) texels, the base colour
+        (times `base`), sampled nearest and clamped; only on quads, whose UVs put it upright."""
         self.materials.append(dict(name=name, base=tuple(base), metallic=metallic,
                                    roughness=roughness, emission=emission, strength=strength,
-                                   transmission=transmission, ior=ior))
+                                   transmission=transmission, ior=ior, texture=texture))
         return len(self.materials) - 1
+
+    def texture_file(self, mat, directory):
+        return os.path.join(directory, "%s_tex%d.png" % (self.name, mat))
 
     def quad(self, corner, a, b, mat):
         self.shapes.append(("quad", corner, a, b, mat))
@@ -105,15 +110,21 @@ class Scene:
     def write_gltf(self, path):
         g = Gltf()
         mats = []
-        for m in self.materials:
+        for k, m in enumerate(self.materials):
+            tex = None
+            if m.get("texture"):
+                png = self.texture_file(k, os.path.dirname(path))
+                write_png8(png, m["texture"])
+                tex = os.path.basename(png)
             mats.append(g.material(m["name"], m["base"], metallic=m["metallic"],
                                    roughness=m["roughness"], emission=m["emission"],
                                    strength=m["strength"], transmission=m["transmission"],
-                                   ior=m["ior"]))
+                                   ior=m["ior"], base_texture=tex))
         for i, s in enumerate(self.shapes):
             nm = "%s%d" % (s[0], i)
             if s[0] == "quad":
-                g.node(nm, g.quad(nm, list(s[1]), list(s[2]), list(s[3]), mats[s[4]]))
+                g.node(nm, g.quad(nm, list(s[1]), list(s[2]), list(s[3]), mats[s[4]],
+                                  uvs=bool(self.materials[s[4]].get("texture"))))
             elif s[0] == "box":
                 g.node(nm, g.box(nm, list(s[1]), list(s[2]), mats[s[3]]))
             elif s[0] == "mesh":
@@ -184,6 +195,15 @@ class Scene:
                 glass = {"type": "dielectric", "int_ior": float(m["ior"] or 1.5),
                          "ext_ior": 1.0, "specular_transmittance": rgb(m["base"])}
             diffuse = {"type": "diffuse", "reflectance": rgb(m["base"])}
+            if m.get("texture"):
+                if tuple(m["base"]) != (1.0, 1.0, 1.0) or m["metallic"] or m["transmission"]:
+                    raise ValueError("a texture converts on a white diffuse material only")
+                k = self.materials.index(m)
+                png = self.texture_file(k, mesh_dir)
+                write_png8(png, m["texture"])
+                # 8-bit PNG: Mitsuba decodes sRGB to linear as glTF says (raw false).
+                diffuse["reflectance"] = {"type": "bitmap", "filename": png,
+                                          "filter_type": "nearest", "wrap_mode": "clamp"}
             mirror = {"type": "conductor", "material": "none",
                       "specular_reflectance": rgb(m["base"])}
             if m["metallic"] > 0.0 and m["roughness"] != 0.0:
@@ -212,15 +232,20 @@ class Scene:
                                     "radiance": rgb([e * m["strength"] for e in m["emission"]])}
             return shape
 
-        def obj(nm, positions, faces, normals=None):
+        def obj(nm, positions, faces, normals=None, uvs=None):
             path = os.path.join(mesh_dir, "%s_%s.obj" % (self.name, nm))
             with open(path, "w") as f:
                 for p in positions:
                     f.write("v %.9g %.9g %.9g\n" % tuple(p))
                 for n in normals or []:
                     f.write("vn %.9g %.9g %.9g\n" % tuple(n))
+                for t in uvs or []:
+                    f.write("vt %.9g %.9g\n" % tuple(t))
                 for a, b, c in faces:
-                    if normals:
+                    if uvs:
+                        f.write("f %d/%d %d/%d %d/%d\n" % (a + 1, a + 1, b + 1, b + 1,
+                                                         c + 1, c + 1))
+                    elif normals:
                         f.write("f %d//%d %d//%d %d//%d\n" % (a + 1, a + 1, b + 1, b + 1,
                                                                c + 1, c + 1))
                     else:
@@ -233,7 +258,11 @@ class Scene:
             if s[0] == "quad":
                 c, a, b = s[1], s[2], s[3]
                 p = [c, _add(c, a), _add(_add(c, a), b), _add(c, b)]
-                d[nm] = attach(obj(nm, p, [(0, 1, 2), (0, 2, 3)]), s[4])
+                # OBJ's vt has v up (Mitsuba flips it to its image rows): (s, t), the same
+                # texels as glTF's (s, 1 - t).
+                uv = ([[0, 0], [1, 0], [1, 1], [0, 1]]
+                      if self.materials[s[4]].get("texture") else None)
+                d[nm] = attach(obj(nm, p, [(0, 1, 2), (0, 2, 3)], uvs=uv), s[4])
             elif s[0] == "box":
                 (x0, y0, z0), (x1, y1, z1) = s[1], s[2]
                 p = [[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0],
@@ -287,6 +316,21 @@ class Scene:
         d["sensor"] = sensor
         d["integrator"] = {"type": "path", "max_depth": max_bounces + 1, "hide_emitters": False}
         return d
+
+
+def write_png8(path, rows):
+    """An 8-bit RGB PNG (zlib, no filter) of rows of (r, g, b), row 0 at the top."""
+    import struct
+    import zlib
+    h, w = len(rows), len(rows[0])
+    raw = b"".join(b"\x00" + bytes(c for px in row for c in px) for row in rows)
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff))
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
 
 def _add(a, b):
@@ -501,6 +545,24 @@ def environment_map():
     return s
 
 
+def bitmap_texture():
+    s = Scene("bitmap_texture", "a base-colour texture (an 8 x 8 sRGB PNG of coloured cells, "
+              "nearest, one corner marked) on a floor and an upright quad, lit by a quad light "
+              "and a dim sky (drt glTF baseColorTexture vs Mitsuba bitmap)", bounces=(4,))
+    palette = [(230, 40, 40), (40, 200, 60), (50, 80, 230), (240, 220, 60), (250, 250, 250),
+               (30, 30, 30)]
+    cells = [[palette[(3 * i + 5 * j + (i * j) % 3) % 5] for i in range(8)] for j in range(8)]
+    cells[0][0] = palette[5]  # the top-left texel: which way up the image is
+    tex = s.material("textured", (1.0, 1.0, 1.0), texture=cells)
+    s.quad([-1.5, 0, 1.5], [3, 0, 0], [0, 0, -3], tex)
+    s.quad([-0.8, 0.2, -1.0], [1.6, 0, 0], [0, 1.4, 0], tex)
+    light = s.material("light", (0, 0, 0), emission=(1, 1, 1), strength=6.0)
+    s.quad([-0.5, 2.5, 0.5], [0, 0, -1], [1, 0, 0], light)
+    s.background = (0.1, 0.12, 0.15)
+    s.set_camera([0, 1.6, 3.2], [0, 0.5, -0.4], yfov=0.8)
+    return s
+
+
 def emissive_sphere():
     s = Scene("emissive_sphere", "an emissive sphere (extras sphere + emissive material) lights a "
               "floor, a wall and a diffuse sphere", bounces=(8,))
@@ -648,7 +710,8 @@ def combined():
 
 
 ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
-       directional_light, spot_inner, spot_penumbra, background, environment_map, emissive_sphere,
+       directional_light, spot_inner, spot_penumbra, background, environment_map, bitmap_texture,
+       emissive_sphere,
        emitter_sides, aspect,
        metal_mix, glass_tinted, smooth_normals, combined]
 

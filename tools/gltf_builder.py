@@ -19,10 +19,20 @@ class Gltf:
 
     # ---- materials -------------------------------------------------------------------------
     def material(self, name, base=(0.8, 0.8, 0.8), metallic=0.0, roughness=1.0, emission=None,
-                 strength=1.0, transmission=0.0, ior=None, double_sided=False):
+                 strength=1.0, transmission=0.0, ior=None, double_sided=False,
+                 base_texture=None):
         m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0],
                                                     "metallicFactor": metallic,
                                                     "roughnessFactor": roughness}}
+        if base_texture is not None:
+            # An image file next to the glTF (its uri), sampled nearest, clamped at the edges.
+            d = self.doc
+            d.setdefault("images", []).append({"uri": base_texture})
+            d.setdefault("samplers", []).append({"magFilter": 9728, "minFilter": 9728,
+                                                 "wrapS": 33071, "wrapT": 33071})
+            d.setdefault("textures", []).append({"source": len(d["images"]) - 1,
+                                                 "sampler": len(d["samplers"]) - 1})
+            m["pbrMetallicRoughness"]["baseColorTexture"] = {"index": len(d["textures"]) - 1}
         ext = {}
         if emission is not None:
             m["emissiveFactor"] = list(emission)
@@ -53,7 +63,7 @@ class Gltf:
         return len(self.doc["bufferViews"]) - 1
 
     def _accessor(self, values, kind, component=5126, target=None):
-        comps = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[kind]
+        comps = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}[kind]
         flat = [x for v in values for x in (v if comps > 1 else [v])]
         fmt = {5126: "f", 5125: "I"}[component]
         view = self._view(struct.pack("<%d%s" % (len(flat), fmt), *flat), target)
@@ -69,21 +79,25 @@ class Gltf:
         return len(self.doc["accessors"]) - 1
 
     # ---- geometry --------------------------------------------------------------------------
-    def mesh(self, name, positions, indices, material, normals=None):
+    def mesh(self, name, positions, indices, material, normals=None, uvs=None):
         attrs = {"POSITION": self._accessor(positions, "VEC3", target=34962)}
         if normals:
             attrs["NORMAL"] = self._accessor(normals, "VEC3", target=34962)
+        if uvs:
+            attrs["TEXCOORD_0"] = self._accessor(uvs, "VEC2", target=34962)
         prim = {"attributes": attrs, "indices": self._accessor(indices, "SCALAR", 5125, 34963),
                 "material": material, "mode": 4}
         self.doc["meshes"].append({"name": name, "primitives": [prim]})
         return len(self.doc["meshes"]) - 1
 
-    def quad(self, name, corner, edge_a, edge_b, material):
-        """A parallelogram corner + s*a + t*b; its front faces along a x b (counter-clockwise)."""
+    def quad(self, name, corner, edge_a, edge_b, material, uvs=False):
+        """A parallelogram corner + s*a + t*b; its front faces along a x b (counter-clockwise).
+        uvs: TEXCOORD_0 = (s, 1 - t), so an image stands upright along b (glTF's v runs down)."""
         c = corner
         p = [c, [c[i] + edge_a[i] for i in range(3)],
              [c[i] + edge_a[i] + edge_b[i] for i in range(3)], [c[i] + edge_b[i] for i in range(3)]]
-        return self.mesh(name, p, [0, 1, 2, 0, 2, 3], material)
+        uv = [[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]] if uvs else None
+        return self.mesh(name, p, [0, 1, 2, 0, 2, 3], material, uvs=uv)
 
     def box(self, name, lo, hi, material):
         """An axis-aligned box with outward-facing (counter-clockwise) triangles."""
