@@ -1,5 +1,0 @@
-#version 460
-#extension GL_GOOGLE_include_directive : require
-#include "bvh.glsl"
-layout(local_size_x = 1) in;
-void main() {}

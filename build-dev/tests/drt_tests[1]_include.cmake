@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-dev/tests/drt_tests[1]_tests.cmake")
-  include("/work/main/build-dev/tests/drt_tests[1]_tests.cmake")
-else()
-  add_test(drt_tests_NOT_BUILT drt_tests_NOT_BUILT)
-endif()
