@@ -13,23 +13,6 @@ namespace {
 const std::set<std::string> kAccessorTypes = {"SCALAR", "VEC2", "VEC3", "VEC4",
                                               "MAT2",   "MAT3", "MAT4"};
 
-// Accessor component types and their sizes (glTF 2.0 spec, "Accessor Data Types").
-size_t component_bytes(int64_t type) {
-    switch (type) {
-    case kByte:
-    case kUByte:
-        return 1;
-    case kShort:
-    case kUShort:
-        return 2;
-    case kUInt:
-    case kFloat:
-        return 4;
-    default:
-        return 0;
-    }
-}
-
 uint64_t unsigned_member(const json& o, const char* key) {
     auto it = o.find(key);
     return it != o.end() && it->is_number_unsigned() ? it->get<uint64_t>() : 0;
@@ -104,7 +87,7 @@ void Schema::accessors() {
         std::optional<int64_t> offset = integer(a, "byteOffset", p, false, 0, INT64_MAX);
         if (offset && !view) fail(p + ": byteOffset without bufferView");
         const int64_t type = *integer(a, "componentType", p, true, INT32_MIN, INT32_MAX);
-        const size_t size = component_bytes(type);
+        const size_t size = component_size(int(type)); // within int32 (checked above)
         if (size == 0)
             fail(at(p, "componentType") + ": " + std::to_string(type) +
                  " is not a glTF 2.0 component type (5120, 5121, 5122, 5123, 5125, 5126)");

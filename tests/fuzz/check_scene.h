@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <span>
 
 namespace drt::fuzz {
 
@@ -111,6 +112,25 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
 // A loader error must be one line (the CLI prints it as one).
 inline void check_error(const char* what) {
     if (std::strchr(what, '\n') || std::strchr(what, '\r') || !*what) broken("error not one line");
+}
+
+// What both scene targets run on a file: load it (a refusal must be one line), check what
+// loads, flatten it (the BVH too) and check that.
+inline void load_and_check(std::span<const unsigned char> file, const char* name) {
+    Scene scene;
+    try {
+        scene = load_gltf_memory(file, name, load_options());
+    } catch (const Error& e) {
+        check_error(e.what());
+        return;
+    }
+    check_scene(scene);
+    try {
+        FlatScene flat = flatten(scene);
+        check_flat(scene, flat);
+    } catch (const Error& e) {
+        check_error(e.what());
+    }
 }
 
 } // namespace drt::fuzz

@@ -140,19 +140,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size < 2) return 0;
     const std::span<const unsigned char> bin(data + 2, size - 2);
     const std::vector<unsigned char> file = glb(layout(bin.size(), data[0], data[1]), bin);
-    drt::Scene scene;
-    try {
-        scene = drt::load_gltf_memory(file, "fuzz.glb", drt::fuzz::load_options());
-    } catch (const drt::Error& e) {
-        drt::fuzz::check_error(e.what());
-        return 0;
-    }
-    drt::fuzz::check_scene(scene);
-    try {
-        drt::FlatScene flat = drt::flatten(scene);
-        drt::fuzz::check_flat(scene, flat);
-    } catch (const drt::Error& e) {
-        drt::fuzz::check_error(e.what());
-    }
+    drt::fuzz::load_and_check(file, "fuzz.glb");
     return 0;
 }

@@ -18,20 +18,6 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    drt::Scene scene;
-    try {
-        scene = drt::load_gltf_memory(std::span<const unsigned char>(data, size), "fuzz.gltf",
-                                       drt::fuzz::load_options());
-    } catch (const drt::Error& e) {
-        drt::fuzz::check_error(e.what());
-        return 0;
-    }
-    drt::fuzz::check_scene(scene);
-    try {
-        drt::FlatScene flat = drt::flatten(scene);
-        drt::fuzz::check_flat(scene, flat);
-    } catch (const drt::Error& e) {
-        drt::fuzz::check_error(e.what());
-    }
+    drt::fuzz::load_and_check(std::span<const unsigned char>(data, size), "fuzz.gltf");
     return 0;
 }

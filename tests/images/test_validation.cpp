@@ -12,6 +12,7 @@
 #include "shaders/harness.h"
 #include "vk/context.h"
 
+#include <cmath>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -40,7 +41,10 @@ TEST(Validation, SynchronizationValidationFindsNoHazardInARender) {
         EXPECT_FALSE(r->film().empty()); // a download between passes
         r->render(2);
         EXPECT_EQ(r->samples_done(), 4u);
-        EXPECT_GT(r->image()[0] + r->image()[4 * 100 + 1], -1.0f);
+        // The render is a picture of the lit room, not a validation run over nothing.
+        double sum = 0.0;
+        for (float v : r->image()) sum += v;
+        EXPECT_TRUE(std::isfinite(sum) && sum > 0.0) << sum;
     }
     EXPECT_EQ(vk::Context::validation_messages() - before, 0);
 }
@@ -78,7 +82,7 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
     ASSERT_GT(specialised, 0.0);
     // The same estimators but for the order of a few branches: within a few per cent at 16
     // spp over 768 pixels (the scene's mean is dominated by its lit walls).
-    EXPECT_NEAR(forced / specialised, 1.0, 0.05);
+    EXPECT_NEAR(forced / specialised, 1.0, 0.05) << forced << " against " << specialised;
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 
