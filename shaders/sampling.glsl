@@ -115,16 +115,21 @@ vec2 regular_2d(Sampler s) {
 
 // ---- Owen-scrambled Sobol (Burley 2020) ----------------------------------------------------
 
-// Second Sobol dimension: direction numbers of the primitive polynomial x + 1 (v_k = 2^(31-k)
-// combined by the recurrence m_k = 2 m_{k-1} xor m_{k-1}, i.e. the Pascal matrix mod 2).
+// Second Sobol dimension: direction numbers of the primitive polynomial x + 1, whose generator
+// matrix is the Pascal matrix mod 2 (v_k = 2^(31-k) combined by m_k = 2 m_{k-1} xor m_{k-1}).
+// By Lucas' theorem C(k, m) is odd exactly when m's bits are a subset of k's, so output bit
+// 31 - m is the xor of the index bits k that contain m: a superset sum over the five bit
+// positions, one shift-and-mask step each, then the reversal to 31 - m. The same bits as the
+// loop over the index's set bits (Joe & Kuo's construction), without its 32 masked iterations
+// on lavapipe (tests/shaders/test_sampling.cpp, SobolSecondDimensionMatchesTheRecurrence).
 uint sobol_dim1(uint index) {
-    uint v = 1u << 31u;
-    uint result = 0u;
-    for (uint i = index; i != 0u; i >>= 1u) {
-        if ((i & 1u) != 0u) result ^= v;
-        v ^= v >> 1u;
-    }
-    return result;
+    uint x = index;
+    x ^= (x >> 1u) & 0x55555555u;
+    x ^= (x >> 2u) & 0x33333333u;
+    x ^= (x >> 4u) & 0x0f0f0f0fu;
+    x ^= (x >> 8u) & 0x00ff00ffu;
+    x ^= (x >> 16u) & 0x0000ffffu;
+    return bitfieldReverse(x);
 }
 
 // Laine-Karras style hash that mixes only towards higher bits; on bit-reversed values it is an

@@ -22,6 +22,7 @@ void main() {
     if (c.kind == 0u) v = next_pixel_2d(s);
     else if (c.kind == 1u) v = next_2d(s);
     else if (c.kind == 2u) v = vec2(next_1d(s), 0.0);
-    else v = random_2d(s);
+    else if (c.kind == 3u) v = random_2d(s);
+    else v = vec2(uintBitsToFloat(sobol_dim1(c.index)), 0.0); // the raw bits
     results[i].value = vec4(v, 0.0, 0.0);
 }

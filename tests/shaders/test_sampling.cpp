@@ -9,6 +9,7 @@
 #include "sampling_spv.h"
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 namespace drt::test {
@@ -165,6 +166,31 @@ TEST(ShaderSampling, SobolPrefixesAreZeroTwoNets) {
                 }
             }
         }
+    }
+}
+
+TEST(ShaderSampling, SobolSecondDimensionMatchesTheRecurrence) {
+    // sobol_dim1 computes the Pascal-matrix product in closed form; the reference here is the
+    // textbook construction (Joe & Kuo; pbrt-v4's SobolSample): xor the direction number
+    // v_k of every set bit k of the index, v_0 = 2^31, v_k = v_{k-1} xor (v_{k-1} >> 1).
+    // Every index below 2^16, then 2^16 scattered 32-bit ones (the scrambled indices are).
+    auto reference = [](uint32_t i) {
+        uint32_t v = 1u << 31, r = 0;
+        for (; i != 0; i >>= 1, v ^= v >> 1)
+            if (i & 1u) r ^= v;
+        return r;
+    };
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t i = 0; i < (1u << 16); ++i) cases.push_back({0, i, 0, 4});
+    for (uint32_t i = 0, h = 12345; i < (1u << 16); ++i) {
+        h = h * 747796405u + 2891336453u;
+        cases.push_back({0, h ^ (h >> 13), 0, 4});
+    }
+    auto v = sample(gpu::SAMPLER_SOBOL, 1, cases);
+    for (size_t k = 0; k < cases.size(); ++k) {
+        uint32_t got;
+        std::memcpy(&got, &v[k].x, sizeof got);
+        ASSERT_EQ(got, reference(cases[k].index)) << "index " << cases[k].index;
     }
 }
 
