@@ -274,7 +274,10 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
         return;
     }
 
-    uint lobe = choose_lobe(m, next_1d(s));
+    // The lobe's number, drawn only where there is a choice to make (materials.glsl).
+    BsdfNumbers u;
+    u.lobe = HAS_METAL || HAS_GLASS ? next_1d(s) : 0.0;
+    uint lobe = choose_lobe(m, u.lobe);
     bool glass = HAS_GLASS && lobe == LOBE_GLASS;
     bool metal = HAS_METAL && lobe == LOBE_METAL;
     vec3 mirror = reflect(ray.dir, nv);
@@ -284,18 +287,21 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     if (!glass && (!metal || m.roughness > 0.0))
         path.L += path.beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal,
                                            mirror, m.roughness, ray.time, hit.prim, s, rays);
+    // The direction's numbers, after next-event estimation's, for whichever lobe.
+    u.dir = next_2d(s);
+    u.ball = HAS_METAL || HAS_GLASS ? next_1d(s) : 0.0;
     vec3 dir = vec3(0.0);
     vec3 weight = vec3(0.0);
     bool scattered;
     if (glass) {
-        scattered = scatter_glass(m, ray.dir, ns, front, s, dir, weight);
+        scattered = scatter_glass(m, ray.dir, ns, front, u, dir, weight);
         path.specular = true;
     } else if (metal) {
-        scattered = scatter_metal(m, ray.dir, nv, s, dir, weight);
+        scattered = scatter_metal(m, ray.dir, nv, u, dir, weight);
         path.specular = m.roughness <= 0.0;
         path.prev_pdf = path.specular ? 0.0 : fuzz_pdf(dir, mirror, m.roughness);
     } else {
-        dir = cosine_hemisphere(nv, next_2d(s));
+        dir = cosine_hemisphere(nv, u.dir);
         float cos_o = dot(dir, nv);
         scattered = cos_o > 0.0;
         weight = m.base_color.rgb;

@@ -35,25 +35,39 @@ const uint LOBE_DIFFUSE = 0u;
 const uint LOBE_METAL = 1u;
 const uint LOBE_GLASS = 2u;
 
-uint choose_lobe(Material m, float u) {
-    if (HAS_GLASS && u < m.transmission) return LOBE_GLASS;
-    if (HAS_METAL) {
-        // Reuse u rescaled to [0,1) within the non-glass part.
-        float v = HAS_GLASS ? (u - m.transmission) / max(1.0 - m.transmission, 1e-8) : u;
-        if (v < m.metallic) return LOBE_METAL;
+// The lobe for the sample u in [0, 1), and u rescaled to [0, 1) within the lobe's interval:
+// uniform again and independent of the choice, so the glass lobe reuses it for its own
+// reflect-or-refract decision (as Mitsuba's BSDFs reuse their sample) instead of drawing
+// another dimension.
+uint choose_lobe(Material m, inout float u) {
+    if (HAS_GLASS) {
+        if (u < m.transmission) {
+            u = min(u / m.transmission, ONE_MINUS_EPSILON);
+            return LOBE_GLASS;
+        }
+        u = min((u - m.transmission) / max(1.0 - m.transmission, 1e-8), ONE_MINUS_EPSILON);
+    }
+    if (HAS_METAL && u < m.metallic) {
+        u = min(u / m.metallic, ONE_MINUS_EPSILON);
+        return LOBE_METAL;
     }
     return LOBE_DIFFUSE;
 }
 
+// The numbers of one scattering event, drawn once whatever the lobe (integrate.glsl): on
+// lavapipe both sides of every branch run, so numbers drawn inside each lobe's code would be
+// paid for by every lane, once per lobe.
+struct BsdfNumbers {
+    float lobe; // choose_lobe's, rescaled within the chosen lobe: glass's Fresnel choice
+    vec2 dir;   // the direction: the cosine lobe's disk point, or fuzz's direction in the ball
+    float ball; // fuzz's radius in the ball
+};
+
 // Fuzzy specular direction: normalize(r + roughness * ball); returns false when the
 // perturbation leaves the hemisphere about `side` it must stay in.
-bool fuzz(vec3 r, float roughness, vec3 side, inout Sampler s, out vec3 dir) {
+bool fuzz(vec3 r, float roughness, vec3 side, BsdfNumbers u, out vec3 dir) {
     dir = r;
-    if (roughness > 0.0) {
-        vec2 u = next_2d(s);
-        float w = next_1d(s);
-        dir = normalize(r + roughness * uniform_ball(u, w));
-    }
+    if (roughness > 0.0) dir = normalize(r + roughness * uniform_ball(u.dir, u.ball));
     return dot(dir, side) > 0.0;
 }
 
@@ -81,28 +95,25 @@ float fuzz_pdf(vec3 d, vec3 r, float roughness) {
 }
 
 // Metal: wo is the incoming ray direction, ns the shading normal facing it.
-bool scatter_metal(Material m, vec3 wo, vec3 ns, inout Sampler s, out vec3 dir,
-                   out vec3 weight) {
+bool scatter_metal(Material m, vec3 wo, vec3 ns, BsdfNumbers u, out vec3 dir, out vec3 weight) {
     weight = m.base_color.rgb;
-    return fuzz(reflect(wo, ns), m.roughness, ns, s, dir);
+    return fuzz(reflect(wo, ns), m.roughness, ns, u, dir);
 }
 
-// Glass: `entering` says the ray arrives from outside (the geometric normal's side).
-bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, inout Sampler s,
-                   out vec3 dir, out vec3 weight) {
+// Glass: `entering` says the ray arrives from outside (the geometric normal's side). Reflection
+// with the Fresnel probability, else refraction; one fuzz() for both (one copy of its code).
+bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, BsdfNumbers u, out vec3 dir,
+                   out vec3 weight) {
     float n_i = entering ? 1.0 : m.ior;
     float n_t = entering ? m.ior : 1.0;
     float cos_i = clamp(-dot(wo, ns), 0.0, 1.0);
     float cos_t;
     float f = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
-    if (next_1d(s) < f) {
-        weight = vec3(1.0);
-        return fuzz(reflect(wo, ns), m.roughness, ns, s, dir);
-    }
+    bool reflected = u.lobe < f;
     float eta = n_i / n_t;
     vec3 t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
-    weight = m.base_color.rgb * (eta * eta);
-    return fuzz(t, m.roughness, -ns, s, dir);
+    weight = reflected ? vec3(1.0) : m.base_color.rgb * (eta * eta);
+    return fuzz(reflected ? reflect(wo, ns) : t, m.roughness, reflected ? ns : -ns, u, dir);
 }
 
 #endif

@@ -42,8 +42,28 @@ Sampler make_sampler(uint pixel, uint index, uint seed, uint strata, uint strata
     return Sampler(pixel, index, 0u, seed, strata, strata_x, strata_y);
 }
 
-// Kensler 2013, listing 3: a hashed bijection of [0, l) selected by p. Cycle-walks inside the
-// next power of two, so it terminates.
+// a / b, and its remainder in r, for a < 2^21 and 0 < b (sample indices and strata, at most
+// MAX_SPP = 2^20, host/app/options.h). x86 has no vector integer division, so on lavapipe an
+// integer `/` or `%` is a scalar divide per lane; a float one is one vector instruction. The
+// operands are exact in a float, and the quotient is within one of the true one even at
+// Vulkan's 2.5 ULP division (q < 2^21: 2.5 ULP < 1); the remainder's sign says which.
+uint div_small(uint a, uint b, out uint r) {
+    uint q = uint(float(a) / float(b));
+    int rem = int(a) - int(q * b);
+    if (rem < 0) {
+        q -= 1u;
+        rem += int(b);
+    } else if (rem >= int(b)) {
+        q += 1u;
+        rem -= int(b);
+    }
+    r = uint(rem);
+    return q;
+}
+
+// Kensler 2013, listing 3: a hashed bijection of [0, l) selected by p, l <= 2^20. Cycle-walks
+// inside the next power of two, so it terminates. The final rotation adds 20 bits of p where
+// Kensler adds all 32, so that the sum stays within div_small's range.
 uint permute(uint i, uint l, uint p) {
     if (l <= 1u) return 0u;
     uint w = l - 1u;
@@ -72,17 +92,22 @@ uint permute(uint i, uint l, uint p) {
         i &= w;
         i ^= i >> 5u;
     } while (i >= l);
-    return (i + p) % l;
+    uint r;
+    div_small(i + (p >> 12u), l, r);
+    return r;
 }
 
 vec2 random_2d(Sampler s) { return uint_to_unit(pcg4d(uvec4(s.pixel, s.index, s.dim, s.seed)).xy); }
 
 // The jittered cell of sample s in dimension pair `dim`: samples are grouped in epochs of
-// `strata`; within an epoch the cells are visited in a permuted order.
-uint stratum(Sampler s) {
-    uint epoch = s.index / s.strata;
-    uint key = hash4(s.pixel, s.dim, s.seed, epoch ^ 0x5bd1e995u);
-    return permute(s.index % s.strata, s.strata, key);
+// `strata`; within an epoch the cells are visited in a permuted order. `keys` are the epoch's
+// hashes in this dimension pair: x picks that order, y and z jittered_2d's sub-cell orders (one
+// hash for the three: pcg4d's four outputs are independent, Jarzynski & Olano 2020).
+uint stratum(Sampler s, out uvec4 keys) {
+    uint within;
+    uint epoch = div_small(s.index, s.strata, within);
+    keys = pcg4d(uvec4(s.pixel, s.dim, s.seed, epoch ^ 0x5bd1e995u));
+    return permute(within, s.strata, keys.x);
 }
 
 // Correlated multi-jittered (Kensler 2013, listing 4): the epoch's samples take the
@@ -92,24 +117,30 @@ uint stratum(Sampler s) {
 // `strata` intervals ("n-rooks"), where plain jittered samples share a column's 1/strata_x of x:
 // what a soft shadow's edge, which varies along one direction, needs (tools/race, penumbra).
 vec2 jittered_2d(Sampler s) {
-    uint cell = stratum(s);
+    uvec4 keys;
+    uint cell = stratum(s, keys);
     uint m = s.strata_x;
     uint n = s.strata_y;
-    uvec2 c = uvec2(cell % m, cell / m);
-    uint key = hash4(s.pixel, s.dim, s.seed, (s.index / s.strata) ^ 0x68e31da4u);
-    uint sx = permute(c.x, m, key * 0xa511e9b3u);
-    uint sy = permute(c.y, n, key * 0x63d83595u);
+    uvec2 c;
+    c.y = div_small(cell, m, c.x);
+    uint sx = permute(c.x, m, keys.y);
+    uint sy = permute(c.y, n, keys.z);
     vec2 j = random_2d(s);
     return vec2((float(c.x) + (float(sy) + j.x) / float(n)) / float(m),
                 (float(c.y) + (float(sx) + j.y) / float(m)) / float(n));
 }
 
 // 1D stratified: `strata` intervals, one sample in each per epoch.
-float jittered_1d(Sampler s) { return (float(stratum(s)) + random_2d(s).x) / float(s.strata); }
+float jittered_1d(Sampler s) {
+    uvec4 keys;
+    return (float(stratum(s, keys)) + random_2d(s).x) / float(s.strata);
+}
 
 vec2 regular_2d(Sampler s) {
-    uint cell = s.index % s.strata; // the grid in order: the same points every epoch
-    uvec2 c = uvec2(cell % s.strata_x, cell / s.strata_x);
+    uint cell; // the grid in order: the same points every epoch
+    div_small(s.index, s.strata, cell);
+    uvec2 c;
+    c.y = div_small(cell, s.strata_x, c.x);
     return (vec2(c) + 0.5) / vec2(s.strata_x, s.strata_y);
 }
 
