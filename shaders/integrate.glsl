@@ -212,13 +212,15 @@ struct Path {
     vec3 prev_p;    // where the ray left from (the MIS of an emitter it hits)
     vec3 prev_n;    // the shading normal there (the MIS of a uniform environment it reaches)
     uint from;      // the primitive the ray leaves (NONE: the camera)
+    float eta_scale; // the product of (eta_t/eta_i)^2 over the refractions so far (roulette)
     uint depth;     // scattering events so far
     bool specular;  // the previous vertex was the camera or a specular lobe: no MIS
     bool alive;     // false once the path has ended; L is then its radiance
 };
 
 Path begin_path(Ray ray) {
-    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, vec3(0.0), NONE, 0u, true, true);
+    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, vec3(0.0), NONE, 1.0, 0u, true,
+                true);
 }
 
 // One vertex of the path: the ray's nearest hit, what it emits, next-event estimation there,
@@ -294,7 +296,9 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     vec3 weight = vec3(0.0);
     bool scattered;
     if (glass) {
-        scattered = scatter_glass(m, ray.dir, ns, front, u, dir, weight);
+        float unscale;
+        scattered = scatter_glass(m, ray.dir, ns, front, u, dir, weight, unscale);
+        path.eta_scale *= unscale;
         path.specular = true;
     } else if (metal) {
         scattered = scatter_metal(m, ray.dir, nv, u, dir, weight);
@@ -310,8 +314,12 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     }
     path.beta *= weight;
     path.depth++;
+    // Roulette judges the throughput without the radiance scaling of refraction, as Mitsuba 3
+    // and pbrt-v3 (etaScale) do: inside glass the scaled throughput is (1/1.5)^2 = 0.44 of the
+    // energy the path carries, and culling on it would kill paths that leave the glass again at
+    // full strength, then divide the survivors into fireflies (tools/race, checker).
     if (path.depth >= ROULETTE_DEPTH) {
-        float q = min(max3(path.beta), 0.95);
+        float q = min(max3(path.beta) * path.eta_scale, 0.95);
         scattered = scattered && next_1d(s) < q;
         path.beta /= q;
     }

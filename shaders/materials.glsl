@@ -102,8 +102,9 @@ bool scatter_metal(Material m, vec3 wo, vec3 ns, BsdfNumbers u, out vec3 dir, ou
 
 // Glass: `entering` says the ray arrives from outside (the geometric normal's side). Reflection
 // with the Fresnel probability, else refraction; one fuzz() for both (one copy of its code).
+// `unscale` undoes the radiance's (eta_i/eta_t)^2 for Russian roulette (integrate.glsl).
 bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, BsdfNumbers u, out vec3 dir,
-                   out vec3 weight) {
+                   out vec3 weight, out float unscale) {
     float n_i = entering ? 1.0 : m.ior;
     float n_t = entering ? m.ior : 1.0;
     float cos_i = clamp(-dot(wo, ns), 0.0, 1.0);
@@ -113,6 +114,7 @@ bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, BsdfNumbers u, o
     float eta = n_i / n_t;
     vec3 t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
     weight = reflected ? vec3(1.0) : m.base_color.rgb * (eta * eta);
+    unscale = reflected ? 1.0 : 1.0 / (eta * eta);
     return fuzz(reflected ? reflect(wo, ns) : t, m.roughness, reflected ? ns : -ns, u, dir);
 }
 
