@@ -24,6 +24,12 @@ const bool HAS_SHADING_NORMALS = (FEATURES & FEATURE_SHADING_NORMALS) != 0u;
 const bool HAS_TEXTURES = (FEATURES & FEATURE_TEXTURES) != 0u;
 const bool HAS_NORMAL_MAPS = (FEATURES & FEATURE_NORMAL_MAPS) != 0u;
 const bool HAS_ALPHA = (FEATURES & FEATURE_ALPHA) != 0u;
+// Emissive spheres: their solid-angle sampling and pdf. Apart from HAS_SPHERES because on
+// lavapipe both sides of a branch run: a scene of triangle lights and plain spheres would pay
+// for the sphere-light code at every next-event estimate. (Written with a mask, not `&&` of
+// the two: glslang 11 emits invalid SPIR-V for `&&` between specialization constants.)
+const bool HAS_SPHERE_LIGHTS = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS)) ==
+                               (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS);
 const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
 const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 

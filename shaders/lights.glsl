@@ -61,7 +61,7 @@ float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
 // pdf that next-event estimation would have chosen point q of primitive `prim` from p.
 float area_light_pdf(uint light, uint prim, vec3 p, vec3 q, float time) {
     float pick = light_at(light).pick_probability;
-    if (!HAS_SPHERES || prim < globals.num_triangles)
+    if (!HAS_SPHERE_LIGHTS || prim < globals.num_triangles)
         return pick * triangle_pdf(triangle_at(prim, time), p, q);
     return pick * sphere_pdf(sphere_at(prim - globals.num_triangles, time), p, q);
 }
@@ -84,7 +84,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     float lo = li > 0u ? light_at(li - 1u).cdf : 0.0;
     u.x = clamp((u.x - lo) / (light.cdf - lo), 0.0, ONE_MINUS_EPSILON);
     ls.prim = light.kind == LIGHT_TRIANGLE ? light.prim : globals.num_triangles + light.prim;
-    if (!HAS_SPHERES || light.kind == LIGHT_TRIANGLE) {
+    if (!HAS_SPHERE_LIGHTS || light.kind == LIGHT_TRIANGLE) {
         Triangle tri = triangle_at(light.prim, time);
         vec2 b = uniform_triangle(u);
         vec3 q = (1.0 - b.x - b.y) * tri.p0 + b.x * tri.p1 + b.y * tri.p2;

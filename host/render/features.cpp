@@ -11,7 +11,7 @@ namespace drt {
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
-    "alpha"};
+    "alpha",   "sphere-lights"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -48,6 +48,8 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     for (const gpu::Sphere& s : flat.spheres) uses(s.material);
     if (!flat.spheres.empty()) f |= gpu::FEATURE_SPHERES;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;
+    for (const gpu::AreaLight& l : flat.lights)
+        if (l.kind == gpu::LIGHT_SPHERE) f |= gpu::FEATURE_SPHERE_LIGHTS;
     if (!flat.punctual.empty()) f |= gpu::FEATURE_PUNCTUAL_LIGHTS;
     if (!flat.normals.empty()) f |= gpu::FEATURE_SHADING_NORMALS;
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;

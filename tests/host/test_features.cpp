@@ -69,6 +69,14 @@ const Case CASES[] = {
          s.triangles[0].attributes = 0;
      }},
     {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
+    // An emissive sphere is a sphere and an area light as well.
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SPHERE_LIGHTS,
+     [](Scene& s) {
+         s.materials.push_back(Material{});
+         s.materials[2].emission = glm::vec3(1.0f);
+         s.spheres.push_back(Sphere{});
+         s.spheres[0].material = 2;
+     }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
 // (env-map's case sets env-light as well; the count still matches one case per bit.)
