@@ -30,6 +30,9 @@ const bool HAS_ALPHA = (FEATURES & FEATURE_ALPHA) != 0u;
 // the two: glslang 11 emits invalid SPIR-V for `&&` between specialization constants.)
 const bool HAS_SPHERE_LIGHTS = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS)) ==
                                (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS);
+// Fuzzy metal or glass: the ball perturbation, its density and next-event estimation at metal.
+// Without it every metal and glass is a perfect mirror or dielectric.
+const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
 const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
 const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 

@@ -183,7 +183,8 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             else if (k < lit) ls = sample_environment(n, s);
             else ls = sample_punctual(k - lit, p, time);
             float cos_s = dot(n, ls.dir);
-            float bsdf_pdf = metal ? fuzz_pdf(ls.dir, mirror, roughness) : max(cos_s, 0.0) / PI;
+            float bsdf_pdf = HAS_ROUGH_SPECULAR && metal ? fuzz_pdf(ls.dir, mirror, roughness)
+                                                         : max(cos_s, 0.0) / PI;
             float weight = 1.0; // punctual: a delta light, no MIS
             if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
@@ -291,7 +292,7 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
                                            mirror, m.roughness, ray.time, hit.prim, s, rays);
     // The direction's numbers, after next-event estimation's, for whichever lobe.
     u.dir = next_2d(s);
-    u.ball = HAS_METAL || HAS_GLASS ? next_1d(s) : 0.0;
+    u.ball = HAS_ROUGH_SPECULAR ? next_1d(s) : 0.0;
     vec3 dir = vec3(0.0);
     vec3 weight = vec3(0.0);
     bool scattered;
@@ -303,7 +304,8 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     } else if (metal) {
         scattered = scatter_metal(m, ray.dir, nv, u, dir, weight);
         path.specular = m.roughness <= 0.0;
-        path.prev_pdf = path.specular ? 0.0 : fuzz_pdf(dir, mirror, m.roughness);
+        path.prev_pdf = !HAS_ROUGH_SPECULAR || path.specular ? 0.0
+                                                              : fuzz_pdf(dir, mirror, m.roughness);
     } else {
         dir = cosine_hemisphere(nv, u.dir);
         float cos_o = dot(dir, nv);

@@ -67,7 +67,8 @@ struct BsdfNumbers {
 // perturbation leaves the hemisphere about `side` it must stay in.
 bool fuzz(vec3 r, float roughness, vec3 side, BsdfNumbers u, out vec3 dir) {
     dir = r;
-    if (roughness > 0.0) dir = normalize(r + roughness * uniform_ball(u.dir, u.ball));
+    if (HAS_ROUGH_SPECULAR && roughness > 0.0)
+        dir = normalize(r + roughness * uniform_ball(u.dir, u.ball));
     return dot(dir, side) > 0.0;
 }
 

@@ -11,7 +11,7 @@ namespace drt {
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
-    "alpha",   "sphere-lights"};
+    "alpha",   "sphere-lights", "rough-specular"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -26,6 +26,9 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
         const gpu::Material& m = flat.materials[material];
         if (m.transmission > 0.0f) f |= gpu::FEATURE_GLASS;
         if (m.transmission < 1.0f && m.metallic > 0.0f) f |= gpu::FEATURE_METAL;
+        // The factor bounds the roughness a metallic-roughness texture can give (it multiplies).
+        if ((m.transmission > 0.0f || m.metallic > 0.0f) && m.roughness > 0.0f)
+            f |= gpu::FEATURE_ROUGH_SPECULAR;
     };
     // Textures, normal maps and alpha tests only where a triangle's material has them (drt's
     // spheres have no texture coordinates: their textures are ignored).

@@ -37,8 +37,13 @@ const Case CASES[] = {
     {gpu::FEATURE_SPHERES, [](Scene& s) { s.spheres.push_back(Sphere{}); }},
     {gpu::FEATURE_AREA_LIGHTS, [](Scene& s) { s.materials[1].emission = glm::vec3(1.0f); }},
     {gpu::FEATURE_PUNCTUAL_LIGHTS, [](Scene& s) { s.punctual_lights.push_back({}); }},
-    {gpu::FEATURE_METAL, [](Scene& s) { s.materials[1].metallic = 0.5f; }},
-    {gpu::FEATURE_GLASS, [](Scene& s) { s.materials[1].transmission = 1.0f; }},
+    // Metal and glass as perfect mirror and dielectric; with roughness they need fuzz() too.
+    {gpu::FEATURE_METAL,
+     [](Scene& s) { s.materials[1].metallic = 0.5f, s.materials[1].roughness = 0.0f; }},
+    {gpu::FEATURE_GLASS,
+     [](Scene& s) { s.materials[1].transmission = 1.0f, s.materials[1].roughness = 0.0f; }},
+    {gpu::FEATURE_GLASS | gpu::FEATURE_ROUGH_SPECULAR,
+     [](Scene& s) { s.materials[1].transmission = 1.0f, s.materials[1].roughness = 0.2f; }},
     {gpu::FEATURE_THIN_LENS, [](Scene& s) { s.camera.aperture_radius = 0.1f; }},
     {gpu::FEATURE_MOTION,
      [](Scene& s) {
