@@ -240,6 +240,8 @@ Options parse_options(int argc, char** argv) {
     }
     if (!o.env.empty() && o.background)
         throw Error("--env and --background both set the environment: give one");
+    if (o.env.empty() && o.env_rotate != 0.0f)
+        throw Error("--env-rotate turns an environment map: give --env MAP.exr|MAP.hdr too");
     if (o.command == "view" && o.screenshot.empty() != (o.frames == 0) && !o.screenshot.empty())
         throw Error("--screenshot needs --frames N");
     return o;

@@ -138,6 +138,7 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     }
     expect_refusal("render " + ok + " --env-rotate north" + tail, out);
     expect_refusal("render " + ok + " --env-rotate 1e9" + tail, out);
+    expect_refusal("render " + ok + " --env-rotate 30" + tail, out); // no --env to turn
     expect_refusal("render " + ok + " --env-intensity -1" + tail, out);
     expect_refusal("render " + ok + " --env-intensity" + tail, out);
     expect_refusal("render " + ok + " --background 1,2" + tail, out);
