@@ -33,6 +33,10 @@ const bool HAS_SPHERE_LIGHTS = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIG
 // Fuzzy metal or glass: the ball perturbation, its density and next-event estimation at metal.
 // Without it every metal and glass is a perfect mirror or dielectric.
 const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
+// --max-bounces 0: a path is its camera ray and what that ray meets emits; next-event
+// estimation and the BSDFs are compiled out (on lavapipe they would run, masked, after the
+// bounce limit's early return).
+const bool EMISSION_ONLY = (FEATURES & FEATURE_EMISSION_ONLY) != 0u;
 const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
 const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 

@@ -272,7 +272,7 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
                                                                       path.prev_p, sh.p, ray.time));
         path.L += path.beta * m.emission.rgb * w;
     }
-    if (path.depth >= globals.max_bounces) {
+    if (EMISSION_ONLY || path.depth >= globals.max_bounces) {
         path.alive = false;
         return;
     }

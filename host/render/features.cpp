@@ -11,7 +11,7 @@ namespace drt {
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
-    "alpha",   "sphere-lights", "rough-specular"};
+    "alpha",   "sphere-lights", "rough-specular", "emission-only"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -19,7 +19,7 @@ bool all_features_forced() {
 }
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
-    if (all_features_forced()) return (1u << gpu::FEATURE_COUNT) - 1u;
+    if (all_features_forced()) return ALL_FEATURES;
     uint32_t f = 0;
     // Glass and metal only when a primitive uses them: an unused material costs nothing.
     auto uses = [&](uint32_t material) {
@@ -56,6 +56,7 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     if (!flat.punctual.empty()) f |= gpu::FEATURE_PUNCTUAL_LIGHTS;
     if (!flat.normals.empty()) f |= gpu::FEATURE_SHADING_NORMALS;
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;
+    if (globals.max_bounces == 0) f |= gpu::FEATURE_EMISSION_ONLY;
     if (!flat.tracks.empty() && globals.shutter_close > globals.shutter_open)
         f |= gpu::FEATURE_MOTION;
     // A map is a light (NEE + MIS). A uniform background is not: the best density for it at a

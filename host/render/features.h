@@ -12,9 +12,13 @@
 
 namespace drt {
 
+// Every bit that compiles code in: all but FEATURE_EMISSION_ONLY, which compiles scattering out.
+inline constexpr uint32_t ALL_FEATURES =
+    ((1u << gpu::FEATURE_COUNT) - 1u) & ~gpu::FEATURE_EMISSION_ONLY;
+
 // The bits `flat` needs when rendered with `globals` (its lens and shutter: the viewer changes
-// both). DRT_ALL_FEATURES=1 in the environment sets them all (tools/bench measures what
-// specialisation saves; every path stays correct, only slower).
+// both; its bounce limit). DRT_ALL_FEATURES=1 in the environment sets ALL_FEATURES (tools/bench
+// measures what specialisation saves; every path stays correct, only slower).
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals);
 // Whether DRT_ALL_FEATURES=1 forces every bit: flatten() then packs the tables that code
 // reads even where the scene has nothing for them (texture slots, vertex attributes), so the

@@ -74,6 +74,7 @@ const Case CASES[] = {
          s.triangles[0].attributes = 0;
      }},
     {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
+    {gpu::FEATURE_EMISSION_ONLY, nullptr}, // from the globals: TheBounceLimitIsJudgedFromTheGlobals
     // An emissive sphere is a sphere and an area light as well.
     {gpu::FEATURE_SPHERES | gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SPHERE_LIGHTS,
      [](Scene& s) {
@@ -153,6 +154,18 @@ TEST(Features, TheViewersLensAndMotionSwitchesAreJudgedFromTheGlobals) {
     g.shutter_close = g.shutter_open; // drt view's M: motion off
     g.aperture_radius = 0.2f;         // ] opens the lens
     EXPECT_EQ(scene_features(flat, g), gpu::FEATURE_THIN_LENS);
+}
+
+TEST(Features, TheBounceLimitIsJudgedFromTheGlobals) {
+    // --max-bounces 0 compiles scattering out; any other count keeps it (the viewer's bounce
+    // keys rebuild the renderer when the bit changes).
+    Scene s = plain();
+    FlatScene flat = flatten(s);
+    RenderSettings settings;
+    settings.max_bounces = 0;
+    EXPECT_EQ(scene_features(flat, make_globals(s, flat, settings)), gpu::FEATURE_EMISSION_ONLY);
+    settings.max_bounces = 1;
+    EXPECT_EQ(scene_features(flat, make_globals(s, flat, settings)), 0u);
 }
 
 } // namespace

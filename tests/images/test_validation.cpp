@@ -6,6 +6,7 @@
 // validation for these few renders, where a missing barrier would show as a hazard. (Checked:
 // without the barrier after the counters' vkCmdFillBuffer in Renderer::pass this test fails
 // with SYNC-HAZARD-READ-AFTER-WRITE on binding 10.)
+#include "render/features.h"
 #include "render/flatten.h"
 #include "render/renderer.h"
 #include "scene/gltf.h"
@@ -70,7 +71,7 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
         if (forced) ::setenv("DRT_ALL_FEATURES", "1", 1);
         FlatScene flat = flatten(scene);
         std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
-        const bool all = r->features() == (1u << gpu::FEATURE_COUNT) - 1u;
+        const bool all = r->features() == ALL_FEATURES;
         ::unsetenv("DRT_ALL_FEATURES");
         EXPECT_EQ(all, forced);
         r->render(rs.spp);
