@@ -290,17 +290,19 @@ void interrupt_and_resume(const std::string& args, const std::string& name, bool
 }
 
 // The renders are several passes long (passes grow towards 1 s, doubling at most), so the
-// SIGTERM sent once the first checkpoint appears lands before the last pass has begun, even
-// on a loaded machine.
+// SIGTERM sent once the first checkpoint appears (at 0.2 s) lands before the last pass has
+// begun, even on a loaded machine: about 2 s of rendering each on the 2-core machine, stock
+// lavapipe or Mesa 25. (At a quarter of these counts the piece, 0.3 s of rendering on Mesa 25
+// once the kernel got faster, finished before the signal came.)
 TEST(Checkpoint, SigtermKeepsARenderThatResumesToTheSameBits) {
-    interrupt_and_resume("render " + scene + " --width 64 --height 48 --spp 256 --max-bounces 3",
+    interrupt_and_resume("render " + scene + " --width 64 --height 48 --spp 1024 --max-bounces 3",
                          "ckpt_full", false);
 }
 
 TEST(Checkpoint, SigtermKeepsAPieceThatResumesToTheSameWords) {
     interrupt_and_resume("render " + scene +
-                             " --width 64 --height 48 --spp 320 --max-bounces 3 --sampler sobol "
-                             "--sample-range 5:320 --region 7,3,60,45",
+                             " --width 64 --height 48 --spp 1280 --max-bounces 3 --sampler sobol "
+                             "--sample-range 5:1280 --region 7,3,60,45",
                          "ckpt_piece", true);
 }
 
