@@ -226,27 +226,23 @@ TEST(Viewer, ScriptedScreenshotMatchesRender) {
     EXPECT_LT(d.mean, MATCH_MEAN);
     EXPECT_LE(d.max, MATCH_MAX);
 
+    // The viewer's screenshot with `opts` against render's image with the same options.
+    auto expect_same_with = [&](const std::string& opts) {
+        Shell v = shell(x.env() + DRT_BINARY + " view " + scene + view_args + opts +
+                        " --frames 3 --screenshot " + shot);
+        ASSERT_EQ(v.code, 0) << v.err;
+        Diff e = diff_rgb(read_png(shot), reference(opts));
+        EXPECT_LT(e.mean, MATCH_MEAN) << opts;
+        EXPECT_LE(e.max, MATCH_MAX) << opts;
+    };
     // Exposure and another sampler reach the viewer's screenshot the way they reach render's.
-    std::string opts = " --exposure 1.5 --sampler sobol";
-    r = shell(x.env() + DRT_BINARY + " view " + scene + view_args + opts +
-              " --frames 3 --screenshot " + shot);
-    ASSERT_EQ(r.code, 0) << r.err;
-    d = diff_rgb(read_png(shot), reference(opts));
-    EXPECT_LT(d.mean, MATCH_MEAN);
-    EXPECT_LE(d.max, MATCH_MAX);
-
+    expect_same_with(" --exposure 1.5 --sampler sobol");
     // So do the environment's options: a map (a bright band in the upper hemisphere), turned.
     Image map{8, 4, std::vector<float>(8 * 4 * 4, 0.2f)};
     for (uint32_t i = 0; i < 3; ++i) map.rgba[4 * (8 + i)] = 20.0f;
     std::string env = scratch("env.exr");
     write_exr(env, map);
-    opts = " --env " + env + " --env-rotate 30 --env-intensity 0.5";
-    r = shell(x.env() + DRT_BINARY + " view " + scene + view_args + opts +
-              " --frames 3 --screenshot " + shot);
-    ASSERT_EQ(r.code, 0) << r.err;
-    d = diff_rgb(read_png(shot), reference(opts));
-    EXPECT_LT(d.mean, MATCH_MEAN);
-    EXPECT_LE(d.max, MATCH_MAX);
+    expect_same_with(" --env " + env + " --env-rotate 30 --env-intensity 0.5");
 }
 
 // One interactive session driven by xdotool, as a person would use it.
