@@ -37,6 +37,11 @@ const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
 // estimation and the BSDFs are compiled out (on lavapipe they would run, masked, after the
 // bounce limit's early return).
 const bool EMISSION_ONLY = (FEATURES & FEATURE_EMISSION_ONLY) != 0u;
+// The spheres (at most SPHERE_LIST_MAX) are outside the BVH, tested one by one (bvh.glsl).
+const bool SPHERE_LIST = (FEATURES & FEATURE_SPHERE_LIST) != 0u;
+// Spheres and no triangle: the triangle code is compiled out, and a scene of listed spheres
+// alone traverses no tree.
+const bool HAS_TRIANGLES = (FEATURES & FEATURE_SPHERES_ONLY) == 0u;
 const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
 const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
 

@@ -1,7 +1,8 @@
 // bvh.glsl — stack-based traversal of the BVH that host/bvh.cpp builds (node layout in
 // layout.h): closest hit for paths, any hit for shadow rays. Both children of an inner node
 // are tested and the nearer visited first; the farther waits on the stack only if its box is
-// hit before the current closest t.
+// hit before the current closest t. A few spheres (FEATURE_SPHERE_LIST) stay out of the tree and
+// are tested one by one before it: a leaf that may hold either kind runs both tests on lavapipe.
 #ifndef DRT_BVH_GLSL
 #define DRT_BVH_GLSL
 
@@ -24,35 +25,42 @@ struct Hit {
 // whose material has an alpha mode is tested for a hole at the hit (HAS_ALPHA). `to` is
 // the light a shadow ray aims at (NONE otherwise): it cannot hide its own sampled point, and
 // far from the origin the rounded end of the ray may lie just past it.
+bool intersect_triangle_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
+                             inout Hit hit) {
+    if (prim == to || prim == from) return false;
+    Triangle tri = triangle_at(prim, ray.time);
+    vec2 bary;
+    float t;
+    if (!intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary))
+        return false;
+    // MASK and BLEND triangles may let the ray through here (textures.glsl).
+    if (HAS_ALPHA && alpha_hole(tri.material, prim, bary, ray.origin, ray.dir)) return false;
+    hit.t = t;
+    hit.prim = prim;
+    hit.bary = bary;
+    return true;
+}
+
+bool intersect_sphere_prim(Ray ray, uint prim, float t_min, uint from, uint to, inout Hit hit) {
+    if (prim == to) return false;
+    Sphere s = sphere_at(prim - globals.num_triangles, ray.time);
+    bool leaving = prim == from;
+    if (leaving && dot(ray.dir, ray.origin - s.center) >= 0.0) return false; // outwards
+    float t;
+    if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, leaving, t))
+        return false;
+    hit.t = t;
+    hit.prim = prim;
+    hit.bary = vec2(0.0);
+    return true;
+}
+
+// Any primitive, of the kind its id says.
 bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
                     inout Hit hit) {
-    float t;
-    if (prim == to) return false;
-    if (!HAS_SPHERES || prim < globals.num_triangles) {
-        if (prim == from) return false;
-        Triangle tri = triangle_at(prim, ray.time);
-        vec2 bary;
-        if (intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary)) {
-            // MASK and BLEND triangles may let the ray through here (textures.glsl).
-            if (HAS_ALPHA && alpha_hole(tri.material, prim, bary, ray.origin, ray.dir))
-                return false;
-            hit.t = t;
-            hit.prim = prim;
-            hit.bary = bary;
-            return true;
-        }
-    } else {
-        Sphere s = sphere_at(prim - globals.num_triangles, ray.time);
-        bool leaving = prim == from;
-        if (leaving && dot(ray.dir, ray.origin - s.center) >= 0.0) return false; // outwards
-        if (intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, leaving, t)) {
-            hit.t = t;
-            hit.prim = prim;
-            hit.bary = vec2(0.0);
-            return true;
-        }
-    }
-    return false;
+    if (!HAS_SPHERES || (HAS_TRIANGLES && prim < globals.num_triangles))
+        return intersect_triangle_prim(ray, sh, prim, t_min, from, to, hit);
+    return intersect_sphere_prim(ray, prim, t_min, from, to, hit);
 }
 
 // A node as traversal carries it: left_first and count packed in one uint (layout.h,
@@ -66,11 +74,25 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     hit.bary = vec2(0.0);
     // The empty tree's root has an inverted box, which the slab test would take for an
     // infinite one: nothing to hit.
-    if (globals.num_triangles + globals.num_spheres == 0u) return false;
     RayShear sh = make_shear(ray.dir);
+    if (SPHERE_LIST) {
+        // A few spheres, tested one after the other outside the tree: every lane tests the
+        // same sphere at once, and the tree's leaves test triangles alone (on lavapipe a mixed
+        // leaf runs the triangle and the sphere test for every primitive).
+        uint j = 0u;
+        if (globals.num_spheres > 0u) do {
+            if (intersect_sphere_prim(ray, globals.num_triangles + j, t_min, from, to, hit) &&
+                any_hit)
+                return true;
+        } while (++j < globals.num_spheres);
+        if (!HAS_TRIANGLES) return hit.prim != NONE; // no tree to traverse
+    } else if (globals.num_triangles + globals.num_spheres == 0u) {
+        return false;
+    }
     vec3 inv_dir = safe_inverse(ray.dir);
     BvhNode root = node_at(0u);
-    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, t_max) == BOX_MISSED) return false;
+    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, hit.t) == BOX_MISSED)
+        return hit.prim != NONE; // a listed sphere may be the hit
 
     // "While-while" (Aila & Laine 2009): descend through inner nodes until the ray stands at a
     // leaf, then test the leaf. On SIMD hardware and on lavapipe, whose lanes run both sides of
@@ -110,7 +132,10 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
         if (count > 0u) {
             uint i = 0u;
             do {
-                if (intersect_prim(ray, sh, prim_at(first + i), t_min, from, to, hit) &&
+                // With the spheres listed the tree holds triangles alone.
+                uint prim = prim_at(first + i);
+                if ((SPHERE_LIST ? intersect_triangle_prim(ray, sh, prim, t_min, from, to, hit)
+                                 : intersect_prim(ray, sh, prim, t_min, from, to, hit)) &&
                     any_hit)
                     return true;
                 ++i;

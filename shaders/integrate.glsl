@@ -94,7 +94,7 @@ struct SurfaceHit {
 
 SurfaceHit surface_at(Ray ray, Hit hit) {
     SurfaceHit sh;
-    if (!HAS_SPHERES || hit.prim < globals.num_triangles) {
+    if (!HAS_SPHERES || (HAS_TRIANGLES && hit.prim < globals.num_triangles)) {
         Triangle tri = triangle_at(hit.prim, ray.time);
         float b0 = 1.0 - hit.bary.x - hit.bary.y;
         // From p0 along the edges rather than b0 p0 + b1 p1 + b2 p2: far from the origin

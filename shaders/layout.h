@@ -76,7 +76,12 @@ DRT_CONST uint FEATURE_ALPHA = 1u << 12;       // MASK / BLEND triangles: a test
 DRT_CONST uint FEATURE_SPHERE_LIGHTS = 1u << 13; // an emissive sphere: the cone sampling of it
 DRT_CONST uint FEATURE_ROUGH_SPECULAR = 1u << 14; // metal or glass of roughness > 0: fuzz()
 DRT_CONST uint FEATURE_EMISSION_ONLY = 1u << 15; // --max-bounces 0: nothing scatters
-DRT_CONST uint FEATURE_COUNT = 16; // bits in use (host/render/features.cpp names each)
+// At most SPHERE_LIST_MAX spheres: they stay out of the BVH and every ray tests each of them
+// (bvh.glsl). A property of the flattened scene (FlatScene::spheres_listed), not of the code.
+DRT_CONST uint FEATURE_SPHERE_LIST = 1u << 16;
+DRT_CONST uint FEATURE_SPHERES_ONLY = 1u << 17; // spheres and no triangle: triangle code out
+DRT_CONST uint FEATURE_COUNT = 18; // bits in use (host/render/features.cpp names each)
+DRT_CONST uint SPHERE_LIST_MAX = 16;
 
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
@@ -467,7 +472,7 @@ static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
 static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleAttributes) == 16 * ATTRIBUTE_TEXELS);
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_EMISSION_ONLY >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_SPHERES_ONLY >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);

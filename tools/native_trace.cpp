@@ -91,7 +91,13 @@ int closest(const FlatScene& f, const Ray& r) {
     const uint32_t nt = uint32_t(f.triangles.size());
     float best = 1e30f;
     int hit = -1;
-    if (f.prim_index.empty() || box_entry(r, f.nodes[0], best) >= 1e30f) return -1;
+    // Listed spheres (FlatScene::spheres_listed) are outside the tree, as in bvh.glsl.
+    if (f.spheres_listed)
+        for (uint32_t i = 0; i < f.spheres.size(); ++i) {
+            float t;
+            if (sphere(r, f.spheres[i], best, t)) best = t, hit = int(nt + i);
+        }
+    if (f.prim_index.empty() || box_entry(r, f.nodes[0], best) >= 1e30f) return hit;
     uint32_t stack[drt::gpu::BVH_STACK_SIZE];
     uint32_t sp = 0, node = 0;
     for (;;) {

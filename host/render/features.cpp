@@ -11,7 +11,7 @@ namespace drt {
 const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
-    "alpha",   "sphere-lights", "rough-specular", "emission-only"};
+    "alpha",   "sphere-lights", "rough-specular", "emission-only", "sphere-list", "spheres-only"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -19,7 +19,9 @@ bool all_features_forced() {
 }
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
-    if (all_features_forced()) return ALL_FEATURES;
+    // Where the spheres are is the flattened scene's, whatever is forced.
+    const uint32_t listed = flat.spheres_listed ? gpu::FEATURE_SPHERE_LIST : 0u;
+    if (all_features_forced()) return ALL_FEATURES | listed;
     uint32_t f = 0;
     // Glass and metal only when a primitive uses them: an unused material costs nothing.
     auto uses = [&](uint32_t material) {
@@ -50,6 +52,7 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     }
     for (const gpu::Sphere& s : flat.spheres) uses(s.material);
     if (!flat.spheres.empty()) f |= gpu::FEATURE_SPHERES;
+    if (!flat.spheres.empty() && flat.triangles.empty()) f |= gpu::FEATURE_SPHERES_ONLY;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;
     for (const gpu::AreaLight& l : flat.lights)
         if (l.kind == gpu::LIGHT_SPHERE) f |= gpu::FEATURE_SPHERE_LIGHTS;
@@ -66,7 +69,7 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     // lobe's own density is the better one. environment.glsl keeps the uniform case (it runs
     // when DRT_ALL_FEATURES compiles the environment in); both are unbiased.
     if (!flat.env_texels.empty()) f |= gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT;
-    return f;
+    return f | listed;
 }
 
 std::string feature_list(uint32_t features) {

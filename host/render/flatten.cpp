@@ -21,7 +21,10 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.tracks = std::move(motion.tracks);
     f.keys = std::move(motion.keys);
 
-    f.bvh = build_bvh(primitive_bounds(scene, moving), bvh_options);
+    std::vector<Aabb> bounds = primitive_bounds(scene, moving);
+    f.spheres_listed = !scene.spheres.empty() && scene.spheres.size() <= gpu::SPHERE_LIST_MAX;
+    if (f.spheres_listed) bounds.resize(scene.triangles.size()); // the triangles come first
+    f.bvh = build_bvh(bounds, bvh_options);
     // Traversal packs a node's first child or primitive into 32 - NODE_REF_COUNT_BITS bits.
     if (f.bvh.nodes.size() >= (size_t(1) << (32 - gpu::NODE_REF_COUNT_BITS)))
         throw Error("too large: " + std::to_string(f.bvh.nodes.size()) +

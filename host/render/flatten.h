@@ -37,6 +37,10 @@ struct FlatScene {
     std::vector<glm::vec4> env_texels;
     std::vector<float> env_cdf;
     uint32_t env_width = 0, env_height = 0;
+    // At most gpu::SPHERE_LIST_MAX spheres stay out of the BVH, which then holds the triangles
+    // alone, and every ray tests each sphere (shaders/bvh.glsl, FEATURE_SPHERE_LIST): on
+    // lavapipe a leaf that may hold either kind runs both tests for each primitive.
+    bool spheres_listed = false;
     Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
 };
 

@@ -98,7 +98,10 @@ inline void check_scene(const Scene& s) {
 inline void check_flat(const Scene& s, const FlatScene& f) {
     if (f.triangles.size() != s.triangles.size() || f.spheres.size() != s.spheres.size())
         broken("flattened primitive counts");
-    if (f.prim_index.size() != s.triangles.size() + s.spheres.size()) broken("BVH primitives");
+    // The tree holds every primitive, or the triangles alone when the spheres are listed.
+    if (f.prim_index.size() != s.triangles.size() + (f.spheres_listed ? 0 : s.spheres.size()))
+        broken("BVH primitives");
+    if (f.spheres_listed && s.spheres.size() > gpu::SPHERE_LIST_MAX) broken("sphere list too long");
     for (uint32_t p : f.prim_index)
         if (p >= f.prim_index.size()) broken("BVH primitive index out of range");
     if (f.nodes.empty()) broken("BVH without a root");

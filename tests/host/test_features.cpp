@@ -34,7 +34,16 @@ struct Case {
 };
 
 const Case CASES[] = {
-    {gpu::FEATURE_SPHERES, [](Scene& s) { s.spheres.push_back(Sphere{}); }},
+    // Up to SPHERE_LIST_MAX spheres stay out of the BVH (flatten.h); more go in.
+    {gpu::FEATURE_SPHERES,
+     [](Scene& s) { s.spheres.resize(gpu::SPHERE_LIST_MAX + 1); }},
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST,
+     [](Scene& s) { s.spheres.push_back(Sphere{}); }},
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPHERES_ONLY,
+     [](Scene& s) {
+         s.triangles.clear();
+         s.spheres.push_back(Sphere{});
+     }},
     {gpu::FEATURE_AREA_LIGHTS, [](Scene& s) { s.materials[1].emission = glm::vec3(1.0f); }},
     {gpu::FEATURE_PUNCTUAL_LIGHTS, [](Scene& s) { s.punctual_lights.push_back({}); }},
     // Metal and glass as perfect mirror and dielectric; with roughness they need fuzz() too.
@@ -76,7 +85,8 @@ const Case CASES[] = {
     {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
     {gpu::FEATURE_EMISSION_ONLY, nullptr}, // from the globals: TheBounceLimitIsJudgedFromTheGlobals
     // An emissive sphere is a sphere and an area light as well.
-    {gpu::FEATURE_SPHERES | gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SPHERE_LIGHTS,
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_AREA_LIGHTS |
+         gpu::FEATURE_SPHERE_LIGHTS,
      [](Scene& s) {
          s.materials.push_back(Material{});
          s.materials[2].emission = glm::vec3(1.0f);
@@ -85,7 +95,8 @@ const Case CASES[] = {
      }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
-// (env-map's case sets env-light as well; the count still matches one case per bit.)
+// (env-map's case sets env-light as well, and the spheres take three cases for their three
+// bits; the count still matches one case per bit.)
 
 uint32_t features_of(const Scene& s) {
     FlatScene flat = flatten(s);
@@ -140,7 +151,7 @@ TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {
     s.spheres.push_back(sphere);
     s.attributes.push_back({});
     s.triangles[0].attributes = 0;
-    EXPECT_EQ(features_of(s), gpu::FEATURE_SPHERES);
+    EXPECT_EQ(features_of(s), gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST);
 }
 
 TEST(Features, TheViewersLensAndMotionSwitchesAreJudgedFromTheGlobals) {

@@ -71,7 +71,8 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
         if (forced) ::setenv("DRT_ALL_FEATURES", "1", 1);
         FlatScene flat = flatten(scene);
         std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
-        const bool all = r->features() == ALL_FEATURES;
+        // Every bit that adds code; where the scene keeps its spheres stays the scene's.
+        const bool all = (r->features() & ALL_FEATURES) == ALL_FEATURES;
         ::unsetenv("DRT_ALL_FEATURES");
         EXPECT_EQ(all, forced);
         r->render(rs.spp);

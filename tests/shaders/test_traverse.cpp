@@ -57,6 +57,29 @@ TEST(ShaderTraverse, TrianglesAndSpheresMatchBruteForce) {
     check_against_brute_force(random_scene(800, 60, 3), 4);
 }
 
+// At most SPHERE_LIST_MAX spheres stay out of the tree and are tested one by one before it
+// (bvh.glsl): the same hits as the brute-force loop, with triangles and alone.
+TEST(ShaderTraverse, ListedSpheresAndTrianglesMatchBruteForce) {
+    Scene scene = random_scene(800, gpu::SPHERE_LIST_MAX, 5);
+    ASSERT_TRUE(flatten(scene).spheres_listed);
+    check_against_brute_force(scene, 6);
+}
+
+TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForce) {
+    Scene scene = random_scene(0, 12, 7);
+    FlatScene flat = flatten(scene);
+    ASSERT_TRUE(flat.spheres_listed);
+    EXPECT_EQ(flat.prim_index.size(), 0u); // no tree at all
+    check_against_brute_force(scene, 8);
+}
+
+// More spheres than the list takes, and no triangle: a tree of spheres, the triangle code out.
+TEST(ShaderTraverse, SpheresAloneInTheTreeMatchBruteForce) {
+    Scene scene = random_scene(0, 80, 9);
+    ASSERT_FALSE(flatten(scene).spheres_listed);
+    check_against_brute_force(scene, 10);
+}
+
 TEST(ShaderTraverse, EmptySceneIsAlwaysMissed) {
     Scene empty;
     FlatScene flat = flatten(empty);
