@@ -70,7 +70,9 @@ DRT_TABLE(BINDING_ENV_TEXELS, env_texels);
 layout(binding = BINDING_ENV_CDF, r32ui) uniform readonly restrict uimageBuffer env_cdf_texels;
 DRT_TABLE(BINDING_TEXTURES, texture_texels);
 DRT_TABLE(BINDING_MATERIAL_TEXTURES, material_texture_texels);
-DRT_TABLE(BINDING_ATTRIBUTES, attribute_texels);
+DRT_TABLE(BINDING_UVS, uv_texels);
+DRT_TABLE(BINDING_COLORS, color_texels);
+DRT_TABLE(BINDING_TANGENTS, tangent_texels);
 #undef DRT_TABLE
 layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
 layout(binding = BINDING_TEXELS, r32ui) uniform readonly restrict uimageBuffer image_texels;
@@ -166,13 +168,16 @@ const uint SLOT_METALLIC_ROUGHNESS = 1u;
 const uint SLOT_EMISSIVE = 2u;
 const uint SLOT_NORMAL = 3u;
 
-// Texel k (0-8, layout.h's member order) of triangle i's attributes.
-vec4 attribute_at(uint i, uint k) {
-    return uintBitsToFloat(DRT_TEXEL(attribute_texels, ATTRIBUTE_TEXELS, i, k));
-}
+// Attribute `kind` (a constant at every call: the selects fold) of triangle i at its corner k.
 const uint ATTRIBUTE_UV = 0u;
-const uint ATTRIBUTE_COLOR = 3u;
-const uint ATTRIBUTE_TANGENT = 6u;
+const uint ATTRIBUTE_COLOR = 1u;
+const uint ATTRIBUTE_TANGENT = 2u;
+vec4 attribute_at(uint kind, uint i, uint k) {
+    uvec4 t = kind == ATTRIBUTE_UV      ? DRT_TEXEL(uv_texels, CORNER_TEXELS, i, k)
+              : kind == ATTRIBUTE_COLOR ? DRT_TEXEL(color_texels, CORNER_TEXELS, i, k)
+                                        : DRT_TEXEL(tangent_texels, CORNER_TEXELS, i, k);
+    return uintBitsToFloat(t);
+}
 
 // One RGBA8 texel of the images buffer.
 vec4 image_texel(uint i) { return unpackUnorm4x8(imageLoad(image_texels, int(i)).x); }

@@ -54,8 +54,12 @@ DRT_CONST uint BINDING_ENV_CDF = 14;    // float[(height + 1) + height * (width 
 DRT_CONST uint BINDING_TEXTURES = 15;  // TextureInfo[] (texels): each glTF texture's image, sampler
 DRT_CONST uint BINDING_TEXELS = 16;    // uint[] (R32UI texels): all images' RGBA8 texels, packed
 DRT_CONST uint BINDING_MATERIAL_TEXTURES = 17; // MaterialTextures[] (texels), by material
-DRT_CONST uint BINDING_ATTRIBUTES = 18; // TriangleAttributes[] (texels), by triangle
-DRT_CONST uint BINDING_COUNT = 19;
+// A triangle's vertex attributes, one table per kind so that none needs more texels a triangle
+// than the triangle table itself (maxTexelBufferElements bounds each binding alone).
+DRT_CONST uint BINDING_UVS = 18;      // TriangleCorners[] (texels), by triangle
+DRT_CONST uint BINDING_COLORS = 19;   // TriangleCorners[] (texels), by triangle
+DRT_CONST uint BINDING_TANGENTS = 20; // TriangleCorners[] (texels), by triangle; with normal maps
+DRT_CONST uint BINDING_COUNT = 21;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -220,19 +224,13 @@ struct MaterialTextures {
     TextureSlot normal;             // tangent space
 };
 
-// The vertex attributes of a triangle beyond position and normal: per corner k, uv_k =
-// (TEXCOORD_0, TEXCOORD_1), color_k = COLOR_0 (1 when absent), tangent_k = world-space
-// tangent (w: handedness; 0 when it has none).
-struct TriangleAttributes {
-    vec4 uv0;
-    vec4 uv1;
-    vec4 uv2;
-    vec4 color0;
-    vec4 color1;
-    vec4 color2;
-    vec4 tangent0;
-    vec4 tangent1;
-    vec4 tangent2;
+// One vertex attribute of a triangle beyond position and normal, at its corners 0, 1, 2. Three
+// tables of them (BINDING_UVS, _COLORS, _TANGENTS): uv = (TEXCOORD_0, TEXCOORD_1), color =
+// COLOR_0 (1 when absent), tangent = world-space tangent (w: handedness; 0 when it has none).
+struct TriangleCorners {
+    vec4 c0;
+    vec4 c1;
+    vec4 c2;
 };
 
 // ---- Lights -----------------------------------------------------------------------------------
@@ -455,7 +453,7 @@ DRT_CONST uint KEY_TEXELS = 4;
 DRT_CONST uint TEXTURE_INFO_TEXELS = 1;
 DRT_CONST uint MATERIAL_TEXTURES_TEXELS = 8;
 DRT_CONST uint SLOT_TEXELS = 2;
-DRT_CONST uint ATTRIBUTE_TEXELS = 9;
+DRT_CONST uint CORNER_TEXELS = 3;
 DRT_CONST uint ENV_TEXELS = 1;
 
 #ifdef __cplusplus
@@ -471,7 +469,7 @@ static_assert(sizeof(MotionKey) == 16 * KEY_TEXELS);
 static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
 static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
-static_assert(sizeof(TriangleAttributes) == 16 * ATTRIBUTE_TEXELS);
+static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
 static_assert(FEATURE_COUNT <= 32 && (FEATURE_SPHERES_ONLY >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)

@@ -82,10 +82,10 @@ struct SurfaceAttributes {
     vec4 color;
 };
 
-vec4 interpolate_attribute(uint prim, uint first, vec2 bary) {
+vec4 interpolate_attribute(uint prim, uint kind, vec2 bary) {
     float b0 = 1.0 - bary.x - bary.y;
-    return b0 * attribute_at(prim, first) + bary.x * attribute_at(prim, first + 1u) +
-           bary.y * attribute_at(prim, first + 2u);
+    return b0 * attribute_at(kind, prim, 0u) + bary.x * attribute_at(kind, prim, 1u) +
+           bary.y * attribute_at(kind, prim, 2u);
 }
 
 SurfaceAttributes attributes_at(uint prim, vec2 bary) {

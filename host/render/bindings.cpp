@@ -17,7 +17,8 @@ std::vector<VkDescriptorType> render_bindings() {
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
                        gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
-                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_ATTRIBUTES, gpu::BINDING_ENV_TEXELS,
+                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_UVS, gpu::BINDING_COLORS,
+                       gpu::BINDING_TANGENTS, gpu::BINDING_ENV_TEXELS,
                        gpu::BINDING_ENV_CDF})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
@@ -81,7 +82,9 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_TEXTURES] = texels(ctx, flat.textures, "textures");
     b[gpu::BINDING_TEXELS] = texels(ctx, flat.texels, "texture images");
     b[gpu::BINDING_MATERIAL_TEXTURES] = texels(ctx, flat.material_textures, "material textures");
-    b[gpu::BINDING_ATTRIBUTES] = texels(ctx, flat.attributes, "vertex attributes");
+    b[gpu::BINDING_UVS] = texels(ctx, flat.uvs, "texture coordinates");
+    b[gpu::BINDING_COLORS] = texels(ctx, flat.colors, "vertex colours");
+    b[gpu::BINDING_TANGENTS] = texels(ctx, flat.tangents, "tangents");
     uint64_t pixels = film_pixels > 0 ? film_pixels : uint64_t(globals.width) * globals.height;
     b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");

@@ -34,7 +34,7 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     };
     // Textures, normal maps and alpha tests only where a triangle's material has them (drt's
     // spheres have no texture coordinates: their textures are ignored).
-    const bool attributes = !flat.attributes.empty() && !flat.material_textures.empty();
+    const bool attributes = !flat.uvs.empty() && !flat.material_textures.empty();
     for (size_t i = 0; i < flat.triangles.size(); ++i) {
         const uint32_t material = flat.triangles[i].material;
         uses(material);
@@ -43,11 +43,10 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
         if (!attributes) continue;
         const gpu::MaterialTextures& t = flat.material_textures[material];
         if (t.normal.texture != gpu::NONE) f |= gpu::FEATURE_NORMAL_MAPS;
-        const gpu::TriangleAttributes& a = flat.attributes[i];
+        const gpu::TriangleCorners& c = flat.colors[i];
         const glm::vec4 white(1.0f);
         if (t.base_color.texture != gpu::NONE || t.metallic_roughness.texture != gpu::NONE ||
-            t.emissive.texture != gpu::NONE || a.color0 != white || a.color1 != white ||
-            a.color2 != white)
+            t.emissive.texture != gpu::NONE || c.c0 != white || c.c1 != white || c.c2 != white)
             f |= gpu::FEATURE_TEXTURES;
     }
     for (const gpu::Sphere& s : flat.spheres) uses(s.material);

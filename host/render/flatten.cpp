@@ -43,7 +43,9 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.textures = std::move(textures.textures);
     f.texels = std::move(textures.texels);
     f.material_textures = std::move(textures.materials);
-    f.attributes = std::move(textures.attributes);
+    f.uvs = std::move(textures.uvs);
+    f.colors = std::move(textures.colors);
+    f.tangents = std::move(textures.tangents);
     pack_environment(scene.environment, f);
     return f;
 }

@@ -31,7 +31,7 @@ struct FlatScene {
     std::vector<gpu::TextureInfo> textures;
     std::vector<uint32_t> texels;
     std::vector<gpu::MaterialTextures> material_textures;
-    std::vector<gpu::TriangleAttributes> attributes;
+    std::vector<gpu::TriangleCorners> uvs, colors, tangents; // render/textures.h
     // The environment map (render/environment.h): rgb and pdf per pixel, then its cdfs; both
     // empty when the background is uniform.
     std::vector<glm::vec4> env_texels;

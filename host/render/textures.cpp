@@ -76,23 +76,22 @@ TextureTable pack_textures(const Scene& scene, bool complete) {
 
     if (!scene.attributes.empty() || complete) {
         // By triangle, like the shading normals; a triangle without attributes reads UV 0,
-        // colour 1 and no tangent.
-        gpu::TriangleAttributes none{};
-        none.color0 = none.color1 = none.color2 = glm::vec4(1.0f);
-        t.attributes.assign(scene.triangles.size(), none);
-        for (size_t i = 0; i < scene.triangles.size(); ++i) {
+        // colour 1 and no tangent. Tangents only serve normal maps.
+        bool normal_maps = complete;
+        for (const Material& m : scene.materials) normal_maps |= m.normal_texture.used();
+        const size_t n = scene.triangles.size();
+        const glm::vec4 one(1.0f);
+        t.uvs.assign(n, gpu::TriangleCorners{});
+        t.colors.assign(n, gpu::TriangleCorners{one, one, one});
+        if (normal_maps) t.tangents.assign(n, gpu::TriangleCorners{});
+        for (size_t i = 0; i < n; ++i) {
             const uint32_t a = scene.triangles[i].attributes;
             if (a == NO_INDEX) continue;
             const TriangleAttributes& s = scene.attributes[a];
-            gpu::TriangleAttributes& g = t.attributes[i];
-            glm::vec4* uv = &g.uv0;
-            glm::vec4* color = &g.color0;
-            glm::vec4* tangent = &g.tangent0;
-            for (int k = 0; k < 3; ++k) {
-                uv[k] = glm::vec4(s.uv[0][k], s.uv[1][k]);
-                color[k] = s.color[k];
-                tangent[k] = s.tangent[k];
-            }
+            t.uvs[i] = {glm::vec4(s.uv[0][0], s.uv[1][0]), glm::vec4(s.uv[0][1], s.uv[1][1]),
+                        glm::vec4(s.uv[0][2], s.uv[1][2])};
+            t.colors[i] = {s.color[0], s.color[1], s.color[2]};
+            if (normal_maps) t.tangents[i] = {s.tangent[0], s.tangent[1], s.tangent[2]};
         }
     }
     return t;

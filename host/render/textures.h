@@ -1,6 +1,7 @@
 // textures.h — the texture tables of shaders/textures.glsl: every image a material uses, its
 // texels packed back to back; each glTF texture's place and sampler; each material's slots;
-// each triangle's vertex attributes (UVs, COLOR_0, tangents). Empty when nothing needs them.
+// each triangle's vertex attributes (UVs, COLOR_0, tangents: a table each). Empty when nothing
+// needs them.
 #pragma once
 
 #include "layout.h"
@@ -14,7 +15,9 @@ struct TextureTable {
     std::vector<gpu::TextureInfo> textures;           // by glTF texture
     std::vector<uint32_t> texels;                     // RGBA8, R in the low byte
     std::vector<gpu::MaterialTextures> materials;     // by material, or empty
-    std::vector<gpu::TriangleAttributes> attributes;  // by triangle, or empty
+    // By triangle, or empty: UVs and colours when any triangle has attributes, tangents when
+    // a material has a normal map too (shaders/layout.h, TriangleCorners).
+    std::vector<gpu::TriangleCorners> uvs, colors, tangents;
 };
 
 // `complete`: the slots and attributes even for a scene without textures (all_features_forced).

@@ -108,8 +108,9 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
     for (const gpu::TextureInfo& t : f.textures)
         if (uint64_t(t.offset) + uint64_t(t.width) * t.height > f.texels.size())
             broken("texture outside the texels");
-    if (!f.attributes.empty() && f.attributes.size() != f.triangles.size())
+    if (f.colors.size() != f.uvs.size() || (!f.uvs.empty() && f.uvs.size() != f.triangles.size()))
         broken("attributes not by triangle");
+    if (!f.tangents.empty() && f.tangents.size() != f.uvs.size()) broken("tangents not by triangle");
 }
 
 // A loader error must be one line (the CLI prints it as one).

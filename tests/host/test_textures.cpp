@@ -277,7 +277,10 @@ TEST(GltfTextures, PackedTexelsAndSlotsFollowTheScene) {
     EXPECT_EQ(flat.material_textures[0].base_color.texture, drt::gpu::NONE);
     EXPECT_EQ(flat.material_textures[1].base_color.texture, 0u);
     EXPECT_EQ(flat.material_textures[1].metallic_roughness.texture, 1u);
-    EXPECT_EQ(flat.attributes.size(), 2u);
+    // A table per attribute kind, by triangle; no tangents without a normal map.
+    EXPECT_EQ(flat.uvs.size(), 2u);
+    EXPECT_EQ(flat.colors.size(), 2u);
+    EXPECT_EQ(flat.tangents.size(), 0u);
 }
 
 } // namespace
