@@ -76,6 +76,7 @@ DRT_TABLE(BINDING_TANGENTS, tangent_texels);
 #undef DRT_TABLE
 layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
 layout(binding = BINDING_TEXELS, r32ui) uniform readonly restrict uimageBuffer image_texels;
+layout(binding = BINDING_TEXELS_HIGH, r32ui) uniform readonly restrict uimageBuffer image_texels_high;
 // What the kernels write.
 layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
@@ -180,7 +181,16 @@ vec4 attribute_at(uint kind, uint i, uint k) {
 }
 
 // One RGBA8 texel of the images buffer.
-vec4 image_texel(uint i) { return unpackUnorm4x8(imageLoad(image_texels, int(i)).x); }
+// Split across two bindings (FEATURE_SPLIT_TEXELS), both are read and one kept: on lavapipe
+// both sides of a branch would run anyway. Scenes whose images fit one binding pay nothing.
+const bool SPLIT_TEXELS = (FEATURES & FEATURE_SPLIT_TEXELS) != 0u;
+vec4 image_texel(uint i) {
+    if (!SPLIT_TEXELS) return unpackUnorm4x8(imageLoad(image_texels, int(i)).x);
+    bool high = i >= globals.texel_split;
+    uint lo = imageLoad(image_texels, int(high ? 0u : i)).x;
+    uint hi = imageLoad(image_texels_high, int(high ? i - globals.texel_split : 0u)).x;
+    return unpackUnorm4x8(high ? hi : lo);
+}
 // Environment map pixel i (rgb radiance, w its pdf over the unit square) and cdf entry i
 // (environment.glsl).
 vec4 env_texel(uint i) { return uintBitsToFloat(DRT_TEXEL(env_texels, ENV_TEXELS, i, 0u)); }

@@ -59,7 +59,10 @@ DRT_CONST uint BINDING_MATERIAL_TEXTURES = 17; // MaterialTextures[] (texels), b
 DRT_CONST uint BINDING_UVS = 18;      // TriangleCorners[] (texels), by triangle
 DRT_CONST uint BINDING_COLORS = 19;   // TriangleCorners[] (texels), by triangle
 DRT_CONST uint BINDING_TANGENTS = 20; // TriangleCorners[] (texels), by triangle; with normal maps
-DRT_CONST uint BINDING_COUNT = 21;
+// The images' texels from SceneGlobals::texel_split on, when one binding cannot take them all
+// (FEATURE_SPLIT_TEXELS); otherwise empty.
+DRT_CONST uint BINDING_TEXELS_HIGH = 21; // uint[] (R32UI texels)
+DRT_CONST uint BINDING_COUNT = 22;
 
 // ---- Features: bits of the FEATURES specialization constant -----------------------------------
 // A scene pays only for what it uses: the host sets a bit only when the scene needs it, and the
@@ -84,8 +87,16 @@ DRT_CONST uint FEATURE_EMISSION_ONLY = 1u << 15; // --max-bounces 0: nothing sca
 // (bvh.glsl). A property of the flattened scene (FlatScene::spheres_listed), not of the code.
 DRT_CONST uint FEATURE_SPHERE_LIST = 1u << 16;
 DRT_CONST uint FEATURE_SPHERES_ONLY = 1u << 17; // spheres and no triangle: triangle code out
-DRT_CONST uint FEATURE_COUNT = 18; // bits in use (host/render/features.cpp names each)
+// The images' texels are more than TEXEL_SPLIT: the rest are in BINDING_TEXELS_HIGH. Like
+// FEATURE_SPHERE_LIST, a property of the flattened scene (FlatScene::texel_split).
+DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
+DRT_CONST uint FEATURE_COUNT = 19; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
+// The images' texels a binding takes before the rest go to BINDING_TEXELS_HIGH: 2^27, the
+// maxTexelBufferElements of lavapipe and of the common desktop GPUs, so the two bindings hold
+// the loader's 1 GiB of images (host/scene/limits.h). A device that allows less refuses a
+// scene whose texels exceed its limit, with one line (vk/buffer.cpp).
+DRT_CONST uint TEXEL_SPLIT = 1u << 27;
 
 // Specialization constant ids.
 DRT_CONST uint SPEC_FEATURES = 0;
@@ -319,7 +330,7 @@ struct SceneGlobals {
     uint env_height;
     float env_cos;      // the map's rotation about +Y (--env-rotate): world = R_y local
     float env_sin;
-    uint pad0;
+    uint texel_split;   // with FEATURE_SPLIT_TEXELS, the texels in BINDING_TEXELS (the rest: _HIGH)
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -470,7 +481,7 @@ static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
 static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_SPHERES_ONLY >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_SPLIT_TEXELS >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);

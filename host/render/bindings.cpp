@@ -16,7 +16,7 @@ std::vector<VkDescriptorType> render_bindings() {
     for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_PRIM_INDEX, gpu::BINDING_TRIANGLES,
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
-                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
+                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS, gpu::BINDING_TEXELS_HIGH,
                        gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_UVS, gpu::BINDING_COLORS,
                        gpu::BINDING_TANGENTS, gpu::BINDING_ENV_TEXELS,
                        gpu::BINDING_ENV_CDF})
@@ -53,12 +53,16 @@ std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t fea
 // The read-only scene data, as storage texel buffers (layout.h gives each record's texel
 // count): 16-byte texels, or one uint a texel.
 template <typename T>
-static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+static vk::Buffer texels(vk::Context& ctx, const T* data, size_t count, const char* what) {
     static_assert(sizeof(T) % 16 == 0 || sizeof(T) == 4, "whole texels: 16 bytes, or one uint");
-    vk::Buffer b(ctx, data.size() * sizeof(T), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, what,
+    vk::Buffer b(ctx, count * sizeof(T), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, what,
                  vk::Memory::Device, sizeof(T) == 4 ? vk::UINT_TEXEL_FORMAT : vk::TEXEL_FORMAT);
-    b.upload(data.data(), data.size() * sizeof(T));
+    b.upload(data, count * sizeof(T));
     return b;
+}
+template <typename T>
+static vk::Buffer texels(vk::Context& ctx, const std::vector<T>& data, const char* what) {
+    return texels(ctx, data.data(), data.size(), what);
 }
 
 std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
@@ -80,7 +84,12 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_ENV_TEXELS] = texels(ctx, flat.env_texels, "environment map");
     b[gpu::BINDING_ENV_CDF] = texels(ctx, flat.env_cdf, "environment cdfs");
     b[gpu::BINDING_TEXTURES] = texels(ctx, flat.textures, "textures");
-    b[gpu::BINDING_TEXELS] = texels(ctx, flat.texels, "texture images");
+    // The images' texels, split after flat.texel_split of them when there are more than one
+    // binding takes (FEATURE_SPLIT_TEXELS).
+    const size_t low = flat.texel_split > 0 ? flat.texel_split : flat.texels.size();
+    b[gpu::BINDING_TEXELS] = texels(ctx, flat.texels.data(), low, "texture images");
+    b[gpu::BINDING_TEXELS_HIGH] = texels(ctx, flat.texels.data() + low, flat.texels.size() - low,
+                                         "texture images (second binding)");
     b[gpu::BINDING_MATERIAL_TEXTURES] = texels(ctx, flat.material_textures, "material textures");
     b[gpu::BINDING_UVS] = texels(ctx, flat.uvs, "texture coordinates");
     b[gpu::BINDING_COLORS] = texels(ctx, flat.colors, "vertex colours");

@@ -42,6 +42,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     TextureTable textures = pack_textures(scene, all_features_forced());
     f.textures = std::move(textures.textures);
     f.texels = std::move(textures.texels);
+    f.texel_split = f.texels.size() > texel_split() ? uint32_t(texel_split()) : 0u;
     f.material_textures = std::move(textures.materials);
     f.uvs = std::move(textures.uvs);
     f.colors = std::move(textures.colors);

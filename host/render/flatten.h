@@ -30,6 +30,9 @@ struct FlatScene {
     // has vertex colours.
     std::vector<gpu::TextureInfo> textures;
     std::vector<uint32_t> texels;
+    // 0, or the texels the first images binding holds when they are more than one takes
+    // (gpu::TEXEL_SPLIT; render/textures.h, texel_split()): the rest go to BINDING_TEXELS_HIGH.
+    uint32_t texel_split = 0;
     std::vector<gpu::MaterialTextures> material_textures;
     std::vector<gpu::TriangleCorners> uvs, colors, tangents; // render/textures.h
     // The environment map (render/environment.h): rgb and pdf per pixel, then its cdfs; both

@@ -47,6 +47,7 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.env_height = flat.env_height;
     g.env_cos = std::cos(scene.environment.rotation);
     g.env_sin = std::sin(scene.environment.rotation);
+    g.texel_split = flat.texel_split;
     return g;
 }
 

@@ -7,10 +7,17 @@
 // scene_features() compiles the sampling out.
 #include "render/textures.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
 namespace drt {
+
+uint64_t texel_split() {
+    const char* s = std::getenv("DRT_TEXEL_SPLIT");
+    const unsigned long long n = s ? std::strtoull(s, nullptr, 10) : 0;
+    return n > 0 && n < gpu::TEXEL_SPLIT ? n : gpu::TEXEL_SPLIT;
+}
 
 namespace {
 

@@ -20,6 +20,10 @@ struct TextureTable {
     std::vector<gpu::TriangleCorners> uvs, colors, tangents;
 };
 
+// The texels the first images binding takes (gpu::TEXEL_SPLIT); DRT_TEXEL_SPLIT=N in the
+// environment sets a smaller N > 0, so that tests can split a small scene's images.
+uint64_t texel_split();
+
 // `complete`: the slots and attributes even for a scene without textures (all_features_forced).
 TextureTable pack_textures(const Scene& scene, bool complete = false);
 

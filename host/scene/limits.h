@@ -47,7 +47,8 @@ inline constexpr uint64_t kMaxModelBytes = 2ull << 30;
 // memory allows: loading, flattening and the BVH build peak at about 310 bytes a triangle
 // (3.0 GiB for tools/bench's 9.9M-triangle scene), so 2^25 (33.5 million) need some 10 GiB. Whether the device can hold the scene's texel buffers is checked against its
 // own limits (maxTexelBufferElements, memory) when they are made (vk/buffer.cpp): lavapipe
-// takes 2^27 texels a buffer, 44 million 48-byte triangles. Before, drt sized the scene by the
+// takes 2^27 texels a buffer, 44 million 48-byte triangles, and no table takes more texels a
+// triangle than the triangle table (the BVH's nodes at most 4: 2^27 - 2 at 2^25 triangles). Before, drt sized the scene by the
 // smallest maxStorageBufferRange Vulkan allows (128 MiB, 2.8 million triangles), although
 // the scene lives in texel buffers.
 inline constexpr uint64_t kMaxTriangles = 1ull << 26;
@@ -70,7 +71,8 @@ inline constexpr uint64_t kMaxDecodedBytes = 1ull << 30;
 
 // Decoded images, 8-bit RGBA: one image of at most 2^26 texels (8192 x 8192, 256 MiB), all
 // together at most 1 GiB, checked on the image header before stb_image allocates. The
-// renderer keeps them in one texel buffer, which the device bounds again (maxTexelBufferElements).
+// renderer keeps them in one texel buffer, or two beyond 2^27 texels (gpu::TEXEL_SPLIT), which the
+// device bounds again (maxTexelBufferElements).
 inline constexpr uint64_t kMaxImageTexels = 1ull << 26;
 inline constexpr uint64_t kMaxImageBytes = 1ull << 30;
 

@@ -84,6 +84,8 @@ const Case CASES[] = {
      }},
     {gpu::FEATURE_ALPHA, [](Scene& s) { s.materials[1].alpha_mode = AlphaMode::Mask; }},
     {gpu::FEATURE_EMISSION_ONLY, nullptr}, // from the globals: TheBounceLimitIsJudgedFromTheGlobals
+    // Images of more than 2^27 texels; tests/images/test_textures.cpp splits a small one.
+    {gpu::FEATURE_SPLIT_TEXELS, nullptr},
     // An emissive sphere is a sphere and an area light as well.
     {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_AREA_LIGHTS |
          gpu::FEATURE_SPHERE_LIGHTS,

@@ -15,6 +15,7 @@
 #include "textured_gltf.h"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace drt::test {
 namespace {
@@ -93,6 +94,31 @@ TEST(TexturedImages, EmissiveTexturedQuadSeenDirectlyIsTheTextureTimesItsFactor)
                 EXPECT_TRUE(near_rel(pixel(im, x, y)[c], want, 1e-5f))
                     << x << "," << y << " channel " << c << ": " << pixel(im, x, y)[c] << " vs " << want;
             }
+}
+
+// Images of more texels than one binding takes go to two (FEATURE_SPLIT_TEXELS, from 2^27;
+// DRT_TEXEL_SPLIT lowers the point): the texels are the same wherever they lie, so the image
+// is the unsplit one bit for bit, with the split inside a row of the 8 x 8 texture.
+TEST(TexturedImages, ImagesSplitAcrossTwoBindingsRenderTheSame) {
+    Scene s = load_doc(emissive_quad(test_image(opaque)));
+    s.camera = camera_at(glm::vec3(0), 2.0f * std::atan(0.5f));
+    const RenderSettings rs = tiny(8, 4, 0);
+    auto render_split = [&](const char* split) {
+        if (split) ::setenv("DRT_TEXEL_SPLIT", split, 1);
+        FlatScene flat = flatten(s);
+        ::unsetenv("DRT_TEXEL_SPLIT");
+        EXPECT_EQ(flat.texel_split, split ? uint32_t(std::atoi(split)) : 0u);
+        std::unique_ptr<Renderer> r = make_renderer(context(), s, flat, rs);
+        EXPECT_EQ((r->features() & gpu::FEATURE_SPLIT_TEXELS) != 0, split != nullptr);
+        r->render(rs.spp);
+        EXPECT_EQ(vk::Context::validation_messages(), 0);
+        return r->image();
+    };
+    const std::vector<float> whole = render_split(nullptr), split = render_split("21");
+    ASSERT_EQ(whole.size(), split.size());
+    EXPECT_EQ(whole, split);
+    // Not a trivial image: the texture's texels differ, so a misread one would show.
+    EXPECT_NE(whole[0], whole[4 * 7]);
 }
 
 TEST(TexturedImages, TexCoord1ThroughATextureTransformPicksItsTexels) {
