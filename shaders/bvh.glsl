@@ -72,8 +72,6 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     hit.t = t_max;
     hit.prim = NONE;
     hit.bary = vec2(0.0);
-    // The empty tree's root has an inverted box, which the slab test would take for an
-    // infinite one: nothing to hit.
     RayShear sh = make_shear(ray.dir);
     if (SPHERE_LIST) {
         // A few spheres, tested one after the other outside the tree: every lane tests the
@@ -85,8 +83,11 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 any_hit)
                 return true;
         } while (++j < globals.num_spheres);
-        if (!HAS_TRIANGLES) return hit.prim != NONE; // no tree to traverse
+        // No tree (the spheres were all; with DRT_ALL_FEATURES the triangle code stays in).
+        if (!HAS_TRIANGLES || globals.num_triangles == 0u) return hit.prim != NONE;
     } else if (globals.num_triangles + globals.num_spheres == 0u) {
+        // The empty tree's root has an inverted box, which the slab test would take for an
+        // infinite one: nothing to hit.
         return false;
     }
     vec3 inv_dir = safe_inverse(ray.dir);

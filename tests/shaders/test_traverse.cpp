@@ -6,6 +6,7 @@
 
 #include "traverse_spv.h"
 
+#include <cstdlib>
 #include <random>
 
 namespace drt::test {
@@ -71,6 +72,14 @@ TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForce) {
     ASSERT_TRUE(flat.spheres_listed);
     EXPECT_EQ(flat.prim_index.size(), 0u); // no tree at all
     check_against_brute_force(scene, 8);
+}
+
+// With every feature forced (DRT_ALL_FEATURES) the triangle code stays in beside listed spheres
+// and an empty tree (which traverse() must then leave alone: its root box is inverted).
+TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForceWithEveryFeatureForced) {
+    ::setenv("DRT_ALL_FEATURES", "1", 1);
+    check_against_brute_force(random_scene(0, 12, 11), 12);
+    ::unsetenv("DRT_ALL_FEATURES");
 }
 
 // More spheres than the list takes, and no triangle: a tree of spheres, the triangle code out.
