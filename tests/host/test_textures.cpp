@@ -229,6 +229,10 @@ TEST(GltfTextures, GeneratedTangentOfAnUprightQuadIsAlongUWithHandednessOne) {
             EXPECT_NEAR(t.z, 0.0f, 1e-6f);
             EXPECT_EQ(t.w, 1.0f);
         }
+    // With a normal map the flattened scene has its tangent table, by triangle, as loaded.
+    const drt::FlatScene flat = drt::flatten(s);
+    ASSERT_EQ(flat.tangents.size(), s.triangles.size());
+    EXPECT_EQ(flat.tangents[0].c1, s.attributes[s.triangles[0].attributes].tangent[1]);
     // Mirrored UVs (u running along -X) flip the handedness, not the normal.
     Quad mirrored;
     mirrored.uv[0] = {1, 1}, mirrored.uv[1] = {0, 1}, mirrored.uv[2] = {0, 0}, mirrored.uv[3] = {1, 0};
