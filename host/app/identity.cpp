@@ -109,7 +109,8 @@ std::string scene_hash(const std::string& path) {
 
 std::string content_hash(const Options& o) {
     const std::string scene = scene_hash(o.scene);
-    if (o.env.empty() && !o.background && o.env_rotate == 0.0f && o.env_intensity == 1.0f)
+    if (o.env.empty() && !o.background && o.env_rotate == 0.0f && o.env_intensity == 1.0f &&
+        !o.sample_background)
         return scene;
     Fnv1a h;
     h.add(scene.data(), scene.size());
@@ -117,6 +118,8 @@ std::string content_hash(const Options& o) {
     h.add(&o.env_rotate, sizeof(o.env_rotate));
     h.add(&o.env_intensity, sizeof(o.env_intensity));
     if (o.background) h.add(o.background->data(), sizeof(float) * 3);
+    // Another estimator of the same image: pieces rendered with and without it do not mix.
+    if (o.sample_background) h.add("sample-background", 17);
     return h.hex();
 }
 

@@ -75,6 +75,7 @@ static void apply_environment(const Options& o, Scene& scene) {
                  "chooses another)");
     }
     scene.background *= o.env_intensity;
+    scene.sample_background = o.sample_background;
 }
 
 Scene load_scene(const Options& o) {

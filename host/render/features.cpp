@@ -63,13 +63,14 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     if (globals.max_bounces == 0) f |= gpu::FEATURE_EMISSION_ONLY;
     if (!flat.tracks.empty() && globals.shutter_close > globals.shutter_open)
         f |= gpu::FEATURE_MOTION;
-    // A map is a light (NEE + MIS). A uniform background is not: the best density for it at a
-    // diffuse vertex is cos / pi, which BSDF sampling already draws, so a light sample of it
-    // only duplicates the BSDF's (twice the rays for half the variance; measured 1.4x less
-    // variance for 1.8x the time on lavapipe, 0.76x the efficiency), and at a metal vertex the
-    // lobe's own density is the better one. environment.glsl keeps the uniform case (it runs
-    // when DRT_ALL_FEATURES compiles the environment in); both are unbiased.
+    // A map is a light (NEE + MIS). A uniform background is only when asked for
+    // (--sample-background): the best density for it at a diffuse vertex is cos / pi, which
+    // BSDF sampling already draws, so a light sample of it only duplicates the BSDF's (twice
+    // the rays for half the variance; measured 1.4x less variance for 1.8x the time on
+    // lavapipe, 0.76x the efficiency), and at a metal vertex the lobe's own density is the
+    // better one. Both are unbiased.
     if (!flat.env_texels.empty()) f |= gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT;
+    if (flat.background_light) f |= gpu::FEATURE_ENV_LIGHT;
     return f | listed;
 }
 

@@ -48,6 +48,9 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.colors = std::move(textures.colors);
     f.tangents = std::move(textures.tangents);
     pack_environment(scene.environment, f);
+    f.background_light = scene.sample_background && f.env_texels.empty() &&
+                         glm::max(scene.background.x, glm::max(scene.background.y,
+                                                               scene.background.z)) > 0.0f;
     return f;
 }
 

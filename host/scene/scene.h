@@ -170,6 +170,9 @@ struct Scene {
     uint32_t animated_nodes = 0;           // nodes moved by them
     std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f}; // uniform radiance of rays that leave the scene
+    // Sample the uniform background by next-event estimation too (--sample-background; off:
+    // BSDF sampling already draws the best density for it at a diffuse vertex, features.cpp).
+    bool sample_background = false;
     EnvironmentMap environment; // when it has pixels, it replaces the background
     std::vector<Image8> images;     // glTF's images, in its order (a failed one is empty)
     std::vector<Texture> textures;  // glTF's textures, in its order

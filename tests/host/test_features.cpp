@@ -67,7 +67,12 @@ const Case CASES[] = {
          s.environment.width = 2, s.environment.height = 1;
          s.environment.radiance = {glm::vec3(1.0f), glm::vec3(0.0f)};
      }},
-    {gpu::FEATURE_ENV_LIGHT, nullptr}, // only with a map (above): a uniform background is not
+    // A uniform background only when asked for (--sample-background).
+    {gpu::FEATURE_ENV_LIGHT,
+     [](Scene& s) {
+         s.background = glm::vec3(0.5f);
+         s.sample_background = true;
+     }},
     {gpu::FEATURE_TEXTURES,
      [](Scene& s) { // vertex colours alone need the texture code (COLOR_0 x base colour)
          s.attributes.push_back({});

@@ -23,18 +23,20 @@ EnvironmentMap hemisphere_map(uint32_t w, uint32_t h, vec3 sky) {
 TEST(Environment, UniformEnvironmentLightsAConvexSphereByItsAlbedo) {
     // A convex Lambertian sphere of albedo a in a uniform environment L sees only the
     // environment: L_o = integral over the hemisphere of (a / pi) L cos = a L (Lambert; pbrt's
-    // furnace). With NEE + MIS both strategies sample cos / pi and both directions escape, so
-    // each sample is exactly a L / 2 + a L / 2; BSDF sampling alone gives a L per sample too.
+    // furnace). BSDF sampling alone gives a L per sample. With the background sampled as a
+    // light too (--sample-background) and NEE + MIS, both strategies sample cos / pi and both
+    // directions escape, so each sample is exactly a L / 2 + a L / 2.
     Scene s;
     s.materials.push_back(diffuse(vec3(0.5f, 0.25f, 0.8f)));
     s.spheres.push_back({vec3(0, 0, -3), 1.0f, 0, 0});
     s.background = vec3(2.0f, 1.0f, 0.5f);
     s.camera = camera_at(vec3(0), 0.9f);
-    for (uint32_t light_samples : {1u, 0u}) {
+    for (uint32_t light_samples : {1u, 0u, 2u}) {
+        s.sample_background = light_samples == 2u; // (2: one light sample, the background's too)
         RenderSettings rs;
         rs.width = rs.height = 16;
         rs.spp = 8;
-        rs.light_samples = light_samples;
+        rs.light_samples = std::min(light_samples, 1u);
         Image im = render(s, rs);
         for (uint32_t y = 6; y < 10; ++y)
             for (uint32_t x = 6; x < 10; ++x) {
@@ -151,6 +153,7 @@ TEST(Environment, NextEventEstimationAndBsdfSamplingAgree) {
         for (uint32_t i = 2; i < 4; ++i) sky.environment.radiance[j * 16 + i] = vec3(20.0f);
     Scene uniform = s;
     uniform.background = vec3(1.0f, 0.8f, 0.6f);
+    uniform.sample_background = true; // NEE of it too (--sample-background), against BSDF alone
     for (const Scene* sc : {&sky, &uniform}) {
         RenderSettings rs;
         rs.width = rs.height = 16;
