@@ -39,6 +39,8 @@ const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
 const bool EMISSION_ONLY = (FEATURES & FEATURE_EMISSION_ONLY) != 0u;
 // The spheres (at most SPHERE_LIST_MAX) are outside the BVH, tested one by one (bvh.glsl).
 const bool SPHERE_LIST = (FEATURES & FEATURE_SPHERE_LIST) != 0u;
+// A few triangles too (at most TRIANGLE_LIST_MAX, with listed spheres): no tree at all.
+const bool TRIANGLE_LIST = (FEATURES & FEATURE_TRIANGLE_LIST) != 0u;
 // Spheres and no triangle: the triangle code is compiled out, and a scene of listed spheres
 // alone traverses no tree.
 const bool HAS_TRIANGLES = (FEATURES & FEATURE_SPHERES_ONLY) == 0u;

@@ -90,8 +90,12 @@ DRT_CONST uint FEATURE_SPHERES_ONLY = 1u << 17; // spheres and no triangle: tria
 // The images' texels are more than TEXEL_SPLIT: the rest are in BINDING_TEXELS_HIGH. Like
 // FEATURE_SPHERE_LIST, a property of the flattened scene (FlatScene::texel_split).
 DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
-DRT_CONST uint FEATURE_COUNT = 19; // bits in use (host/render/features.cpp names each)
+// At most TRIANGLE_LIST_MAX triangles and listed spheres: no tree at all, every ray tests each
+// triangle too (bvh.glsl). A property of the flattened scene (FlatScene::triangles_listed).
+DRT_CONST uint FEATURE_TRIANGLE_LIST = 1u << 19;
+DRT_CONST uint FEATURE_COUNT = 20; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
+DRT_CONST uint TRIANGLE_LIST_MAX = 8;
 // The images' texels a binding takes before the rest go to BINDING_TEXELS_HIGH: 2^27, the
 // maxTexelBufferElements of lavapipe and of the common desktop GPUs, so the two bindings hold
 // the loader's 1 GiB of images (host/scene/limits.h). A device that allows less refuses a
@@ -481,7 +485,7 @@ static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
 static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_SPLIT_TEXELS >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_TRIANGLE_LIST >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);

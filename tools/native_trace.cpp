@@ -97,6 +97,11 @@ int closest(const FlatScene& f, const Ray& r) {
             float t;
             if (sphere(r, f.spheres[i], best, t)) best = t, hit = int(nt + i);
         }
+    if (f.triangles_listed) // and a few triangles: no tree
+        for (uint32_t i = 0; i < nt; ++i) {
+            float t;
+            if (triangle(r, f.triangles[i], best, t)) best = t, hit = int(i);
+        }
     if (f.prim_index.empty() || box_entry(r, f.nodes[0], best) >= 1e30f) return hit;
     uint32_t stack[drt::gpu::BVH_STACK_SIZE];
     uint32_t sp = 0, node = 0;

@@ -17,7 +17,8 @@ namespace drt {
 // FEATURE_SPLIT_TEXELS, which say where the flattened scene keeps its spheres and texels.
 inline constexpr uint32_t ALL_FEATURES =
     ((1u << gpu::FEATURE_COUNT) - 1u) & ~(gpu::FEATURE_EMISSION_ONLY | gpu::FEATURE_SPHERES_ONLY |
-                                          gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPLIT_TEXELS);
+                                          gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPLIT_TEXELS |
+                                          gpu::FEATURE_TRIANGLE_LIST);
 
 // The bits `flat` needs when rendered with `globals` (its lens and shutter: the viewer changes
 // both; its bounce limit). DRT_ALL_FEATURES=1 in the environment sets ALL_FEATURES (tools/bench

@@ -37,7 +37,14 @@ const Case CASES[] = {
     // Up to SPHERE_LIST_MAX spheres stay out of the BVH (flatten.h); more go in.
     {gpu::FEATURE_SPHERES,
      [](Scene& s) { s.spheres.resize(gpu::SPHERE_LIST_MAX + 1); }},
+    // A listed sphere beside the one triangle lists the triangle as well (at most
+    // TRIANGLE_LIST_MAX); beside more triangles they keep their tree.
     {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST,
+     [](Scene& s) {
+         s.triangles.resize(gpu::TRIANGLE_LIST_MAX + 1, s.triangles[0]);
+         s.spheres.push_back(Sphere{});
+     }},
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST,
      [](Scene& s) { s.spheres.push_back(Sphere{}); }},
     {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPHERES_ONLY,
      [](Scene& s) {
@@ -92,8 +99,8 @@ const Case CASES[] = {
     // Images of more than 2^27 texels; tests/images/test_textures.cpp splits a small one.
     {gpu::FEATURE_SPLIT_TEXELS, nullptr},
     // An emissive sphere is a sphere and an area light as well.
-    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_AREA_LIGHTS |
-         gpu::FEATURE_SPHERE_LIGHTS,
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST |
+         gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SPHERE_LIGHTS,
      [](Scene& s) {
          s.materials.push_back(Material{});
          s.materials[2].emission = glm::vec3(1.0f);
@@ -102,7 +109,7 @@ const Case CASES[] = {
      }},
 };
 static_assert(std::size(CASES) == gpu::FEATURE_COUNT, "one case per feature bit");
-// (env-map's case sets env-light as well, and the spheres take three cases for their three
+// (env-map's case sets env-light as well, and the spheres take four cases for their four
 // bits; the count still matches one case per bit.)
 
 uint32_t features_of(const Scene& s) {
@@ -158,7 +165,8 @@ TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {
     s.spheres.push_back(sphere);
     s.attributes.push_back({});
     s.triangles[0].attributes = 0;
-    EXPECT_EQ(features_of(s), gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST);
+    EXPECT_EQ(features_of(s),
+              gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST);
 }
 
 TEST(Features, TheViewersLensAndMotionSwitchesAreJudgedFromTheGlobals) {

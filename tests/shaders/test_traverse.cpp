@@ -74,6 +74,15 @@ TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForce) {
     check_against_brute_force(scene, 8);
 }
 
+// A few triangles beside the listed spheres are listed too: no tree at all.
+TEST(ShaderTraverse, ListedTrianglesAndSpheresMatchBruteForce) {
+    Scene scene = random_scene(gpu::TRIANGLE_LIST_MAX, 6, 13);
+    FlatScene flat = flatten(scene);
+    ASSERT_TRUE(flat.triangles_listed);
+    EXPECT_EQ(flat.prim_index.size(), 0u);
+    check_against_brute_force(scene, 14);
+}
+
 // With every feature forced (DRT_ALL_FEATURES) the triangle code stays in beside listed spheres
 // and an empty tree (which traverse() must then leave alone: its root box is inverted).
 TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForceWithEveryFeatureForced) {
