@@ -16,9 +16,9 @@ std::vector<VkDescriptorType> render_bindings() {
     for (uint32_t t : {gpu::BINDING_NODES, gpu::BINDING_PRIM_INDEX, gpu::BINDING_TRIANGLES,
                        gpu::BINDING_SPHERES, gpu::BINDING_NORMALS, gpu::BINDING_MATERIALS,
                        gpu::BINDING_LIGHTS, gpu::BINDING_PUNCTUAL, gpu::BINDING_MOTION_TRACKS,
-                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS, gpu::BINDING_TEXELS_HIGH,
-                       gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_UVS, gpu::BINDING_COLORS,
-                       gpu::BINDING_TANGENTS, gpu::BINDING_ENV_TEXELS,
+                       gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
+                       gpu::BINDING_TEXELS_HIGH, gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_UVS,
+                       gpu::BINDING_COLORS, gpu::BINDING_TANGENTS, gpu::BINDING_ENV_TEXELS,
                        gpu::BINDING_ENV_CDF})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;

@@ -13,8 +13,9 @@
 namespace drt {
 
 // Every bit that compiles code in: all but FEATURE_EMISSION_ONLY and FEATURE_SPHERES_ONLY,
-// which compile scattering and triangles out, and FEATURE_SPHERE_LIST and
-// FEATURE_SPLIT_TEXELS, which say where the flattened scene keeps its spheres and texels.
+// which compile scattering and triangles out, and FEATURE_SPHERE_LIST, FEATURE_TRIANGLE_LIST
+// and FEATURE_SPLIT_TEXELS, which say where the flattened scene keeps its primitives and
+// texels (scene_features() takes those from the scene even when every feature is forced).
 inline constexpr uint32_t ALL_FEATURES =
     ((1u << gpu::FEATURE_COUNT) - 1u) & ~(gpu::FEATURE_EMISSION_ONLY | gpu::FEATURE_SPHERES_ONLY |
                                           gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPLIT_TEXELS |
