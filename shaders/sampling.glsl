@@ -11,8 +11,9 @@
 //              Sampling", 2013), so frames that add a few samples at a time still visit each
 //              cell once per `strata` samples, and the light / lens / time cells are shuffled
 //              relative to the pixel cells (the course notes' warning about correlation).
-//  - sobol:    Owen-scrambled Sobol (0,2)-sequence per dimension pair, index shuffled per
-//              pixel and pair (Burley, "Practical Hash-based Owen Scrambling", JCGT 2020).
+//  - sobol:    Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley, "Practical
+//              Hash-based Owen Scrambling", JCGT 2020), its index permuted per pixel and pair
+//              within each epoch of `strata` samples (as pbrt-v4's PaddedSobolSampler does).
 // Warps and geometric samplers (disk, ball, hemisphere, triangle, cone) follow at the end.
 #ifndef DRT_SAMPLING_GLSL
 #define DRT_SAMPLING_GLSL
@@ -180,9 +181,22 @@ uint nested_uniform_scramble(uint x, uint seed) {
     return bitfieldReverse(x);
 }
 
+// Each dimension pair draws its own Sobol points; which point a sample takes is a hashed
+// permutation of its index within its epoch (pbrt-v4's PaddedSobolSampler does the same), so
+// the epoch's set of indices, and with it the (0,2)-net of a power-of-two epoch, is kept, while
+// the pairs are paired with one another at random. Burley's shuffle, a nested uniform scramble
+// of the index, keeps an index's low bits with its high ones, so it ties samples together in
+// every pair at once: the indices 2m and 2m + 1 stay neighbours in every pair's shuffled
+// order, and neighbouring Sobol points lie in opposite quadrants, so those two samples sit in
+// opposite quadrants of the pixel, the lens and every bounce together. That cost 9 % of relMSE
+// on tools/race's dof and checker scenes (8 seeds each), where the pixel's samples are
+// otherwise as good as jittered's (tests/shaders/test_sampling.cpp,
+// SobolTiesNoSamplesAcrossDimensionPairs).
 vec2 sobol_2d(Sampler s) {
     uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
-    uint shuffled = nested_uniform_scramble(s.index, key);
+    uint within;
+    uint epoch = div_small(s.index, s.strata, within);
+    uint shuffled = epoch * s.strata + permute(within, s.strata, key);
     uint x = bitfieldReverse(shuffled); // dimension 0 is the van der Corput sequence
     uint y = sobol_dim1(shuffled);
     x = nested_uniform_scramble(x, hash4(key, 1u, 0u, 0u));

@@ -147,14 +147,17 @@ TEST(ShaderSampling, RegularIsTheCentredGrid) {
 TEST(ShaderSampling, SobolPrefixesAreZeroTwoNets) {
     // A (0,2)-net in base 2 (Niederreiter): for every k-bit split a + b = k, each of the 2^k
     // elementary intervals [i/2^a, (i+1)/2^a) x [j/2^b, (j+1)/2^b) holds exactly one of the
-    // first 2^k points. Owen scrambling and the index shuffle preserve this (Burley 2020).
+    // first 2^k points. Owen scrambling (Burley 2020) preserves this, and so does the index
+    // permutation within an epoch of 2^k samples (strata n), which keeps the epoch's indices;
+    // and so each later epoch of 2^k (pixel 17 takes the second).
     for (uint32_t k : {4u, 6u, 8u}) {
         uint32_t n = 1u << k;
         for (uint32_t pixel : {0u, 17u}) {
             for (uint32_t dim : {0u, 3u}) {
+                uint32_t first = pixel == 0u ? 0u : n;
                 std::vector<gpu::SampleCase> cases;
-                for (uint32_t s = 0; s < n; ++s) cases.push_back({pixel, s, dim, 1});
-                auto v = sample(gpu::SAMPLER_SOBOL, 1, cases);
+                for (uint32_t s = 0; s < n; ++s) cases.push_back({pixel, first + s, dim, 1});
+                auto v = sample(gpu::SAMPLER_SOBOL, n, cases);
                 for (uint32_t a = 0; a <= k; ++a) {
                     std::vector<int> count(n);
                     for (auto& p : v) {
@@ -166,6 +169,36 @@ TEST(ShaderSampling, SobolPrefixesAreZeroTwoNets) {
                 }
             }
         }
+    }
+}
+
+TEST(ShaderSampling, SobolTiesNoSamplesAcrossDimensionPairs) {
+    // Each dimension pair takes its own permutation of the pixel's sample indices, so the pairs
+    // are paired at random. Count the ordered pairs of samples (i, j) that lie in opposite
+    // quadrants of [0,1)^2 in all of 8 dimension pairs: each quadrant holds a quarter of a
+    // net's points, so a random pairing makes that 1 chance in 4^8 for each of the
+    // 256 x 255 pairs, about 1 in all. A shuffle by nested scramble (Burley 2020) keeps the
+    // index's lowest bit with the rest, so every sample has such a twin (the index that differs
+    // in that bit, whose Sobol point is in the opposite quadrant of every pair): 256.
+    const uint32_t n = 256, pairs = 8;
+    for (uint32_t pixel : {3u, 40u}) {
+        std::vector<gpu::SampleCase> cases;
+        for (uint32_t s = 0; s < n; ++s)
+            for (uint32_t d = 0; d < pairs; ++d) cases.push_back({pixel, s, d, 1});
+        auto v = sample(gpu::SAMPLER_SOBOL, n, cases);
+        auto quadrant = [&](uint32_t s, uint32_t d) {
+            glm::vec2 p = v[s * pairs + d];
+            return int(p.x * 2) * 2 + int(p.y * 2);
+        };
+        int twins = 0;
+        for (uint32_t i = 0; i < n; ++i)
+            for (uint32_t j = 0; j < n; ++j) {
+                bool opposite = i != j;
+                for (uint32_t d = 0; d < pairs && opposite; ++d)
+                    opposite = quadrant(j, d) == (quadrant(i, d) ^ 3);
+                twins += opposite;
+            }
+        EXPECT_LT(twins, 16) << "pixel " << pixel;
     }
 }
 
