@@ -110,7 +110,7 @@ std::string scene_hash(const std::string& path) {
 std::string content_hash(const Options& o) {
     const std::string scene = scene_hash(o.scene);
     if (o.env.empty() && !o.background && o.env_rotate == 0.0f && o.env_intensity == 1.0f &&
-        !o.sample_background)
+        o.sample_background == BackgroundSampling::Auto)
         return scene;
     Fnv1a h;
     h.add(scene.data(), scene.size());
@@ -119,7 +119,12 @@ std::string content_hash(const Options& o) {
     h.add(&o.env_intensity, sizeof(o.env_intensity));
     if (o.background) h.add(o.background->data(), sizeof(float) * 3);
     // Another estimator of the same image: pieces rendered with and without it do not mix.
-    if (o.sample_background) h.add("sample-background", 17);
+    // (Auto is decided by the scene, which the hash already covers.)
+    if (o.sample_background != BackgroundSampling::Auto) {
+        const char* mode = o.sample_background == BackgroundSampling::On ? "sample-background on"
+                                                                         : "sample-background off";
+        h.add(mode, std::strlen(mode));
+    }
     return h.hex();
 }
 

@@ -23,7 +23,7 @@ std::string usage() {
            "             [--sample-range A:B] [--region X0,Y0,X1,Y1] [--checkpoint SECONDS]\n"
            "             [--resume IMAGE.partial.exr]\n"
            "             [--env MAP.exr|MAP.hdr] [--env-rotate DEG] [--env-intensity K]\n"
-           "             [--background R,G,B] [--sample-background]\n"
+           "             [--background R,G,B] [--sample-background auto|on|off]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n"
            "  drt merge  PARTIAL.exr... --out IMAGE.exr [--png P] [--stats S] [--exposure EV]\n"
@@ -189,7 +189,17 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--env-intensity")
             o.env_intensity = parse_float(a, value(), 0.0f, MAX_RADIANCE);
         else if (a == "--background") o.background = parse_rgb(a, value());
-        else if (a == "--sample-background") o.sample_background = true;
+        else if (a == "--sample-background") {
+            std::string s = value();
+            if (s == "auto")
+                o.sample_background = BackgroundSampling::Auto;
+            else if (s == "on")
+                o.sample_background = BackgroundSampling::On;
+            else if (s == "off")
+                o.sample_background = BackgroundSampling::Off;
+            else
+                throw Error("--sample-background wants auto, on or off, got '" + s + "'");
+        }
         else if (a == "--sampler") {
             std::string s = value();
             if (s == "random")

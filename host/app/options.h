@@ -3,6 +3,7 @@
 #pragma once
 
 #include "render/film.h"
+#include "scene/scene.h"
 
 #include <array>
 #include <cstdint>
@@ -48,7 +49,7 @@ struct Options {
     float env_rotate = 0.0f;      // --env-rotate DEG
     float env_intensity = 1.0f;   // --env-intensity K
     std::optional<std::array<float, 3>> background; // --background R,G,B
-    bool sample_background = false; // --sample-background: NEE of a uniform background too
+    BackgroundSampling sample_background = BackgroundSampling::Auto; // --sample-background
 };
 
 // Limits, with their reasons.

@@ -50,9 +50,15 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.colors = std::move(textures.colors);
     f.tangents = std::move(textures.tangents);
     pack_environment(scene.environment, f);
-    f.background_light = scene.sample_background && f.env_texels.empty() &&
-                         glm::max(scene.background.x, glm::max(scene.background.y,
-                                                               scene.background.z)) > 0.0f;
+    // Auto: when the background is the only light, next-event estimation has nothing else to
+    // aim at, and Mitsuba 3 samples a constant emitter the same way; beside other lights the
+    // extra shadow ray costs more than it saves (features.cpp).
+    const bool emits = f.env_texels.empty() &&
+                       glm::max(scene.background.x,
+                                glm::max(scene.background.y, scene.background.z)) > 0.0f;
+    const bool alone = f.lights.empty() && f.punctual.empty();
+    f.background_light = emits && (scene.sample_background == BackgroundSampling::On ||
+                                   (scene.sample_background == BackgroundSampling::Auto && alone));
     return f;
 }
 

@@ -157,6 +157,10 @@ struct EnvironmentMap {
     float rotation = 0.0f;           // radians about +Y, right-handed
 };
 
+// --sample-background: a uniform background as a light too (next-event estimation + MIS)
+// always, never, or only when it is the scene's one light (Auto, the default).
+enum class BackgroundSampling { Auto, On, Off };
+
 struct Scene {
     std::vector<Triangle> triangles;
     std::vector<TriangleAttributes> attributes; // of the triangles that have any
@@ -170,9 +174,9 @@ struct Scene {
     uint32_t animated_nodes = 0;           // nodes moved by them
     std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f}; // uniform radiance of rays that leave the scene
-    // Sample the uniform background by next-event estimation too (--sample-background; off:
-    // BSDF sampling already draws the best density for it at a diffuse vertex, features.cpp).
-    bool sample_background = false;
+    // Whether the uniform background is sampled by next-event estimation too
+    // (--sample-background; flatten.cpp decides `Auto`, features.cpp says what it costs).
+    BackgroundSampling sample_background = BackgroundSampling::Auto;
     EnvironmentMap environment; // when it has pixels, it replaces the background
     std::vector<Image8> images;     // glTF's images, in its order (a failed one is empty)
     std::vector<Texture> textures;  // glTF's textures, in its order

@@ -74,12 +74,8 @@ const Case CASES[] = {
          s.environment.width = 2, s.environment.height = 1;
          s.environment.radiance = {glm::vec3(1.0f), glm::vec3(0.0f)};
      }},
-    // A uniform background only when asked for (--sample-background).
-    {gpu::FEATURE_ENV_LIGHT,
-     [](Scene& s) {
-         s.background = glm::vec3(0.5f);
-         s.sample_background = true;
-     }},
+    // A uniform background that is the only light (--sample-background auto, the default).
+    {gpu::FEATURE_ENV_LIGHT, [](Scene& s) { s.background = glm::vec3(0.5f); }},
     {gpu::FEATURE_TEXTURES,
      [](Scene& s) { // vertex colours alone need the texture code (COLOR_0 x base colour)
          s.attributes.push_back({});
@@ -144,10 +140,32 @@ TEST(Features, UnusedMaterialsAndAStillShutterCostNothing) {
     s.materials.push_back(metal);
     s.motions.push_back({{0.0f, 1.0f}, {glm::mat4(1.0f), glm::mat4(1.0f)}});
     s.triangles[0].motion = 0;
-    // Nor does a uniform background: BSDF sampling already draws the best density for it
-    // (features.cpp), so it is not sampled as a light.
-    s.background = glm::vec3(0.0f, 0.5f, 0.0f);
     EXPECT_EQ(features_of(s), 0u);
+}
+
+TEST(Features, AUniformBackgroundIsALightWhereItIsTheOnlyOneOrWhenAskedFor) {
+    // --sample-background auto: sampled as a light where nothing else is one; beside another
+    // light BSDF sampling alone reaches it (features.cpp). on and off decide for every scene;
+    // a black background is no light at all.
+    Scene sky = plain();
+    sky.background = glm::vec3(0.0f, 0.5f, 0.0f);
+    Scene lit = sky;
+    lit.punctual_lights.push_back(PunctualLight{});
+    const uint32_t env = gpu::FEATURE_ENV_LIGHT, point = gpu::FEATURE_PUNCTUAL_LIGHTS;
+    struct {
+        BackgroundSampling mode;
+        uint32_t alone, beside;
+    } expect[] = {{BackgroundSampling::Auto, env, point},
+                  {BackgroundSampling::On, env, point | env},
+                  {BackgroundSampling::Off, 0u, point}};
+    for (auto& e : expect) {
+        sky.sample_background = lit.sample_background = e.mode;
+        EXPECT_EQ(features_of(sky), e.alone) << int(e.mode);
+        EXPECT_EQ(features_of(lit), e.beside) << int(e.mode);
+    }
+    Scene black = plain();
+    black.sample_background = BackgroundSampling::On;
+    EXPECT_EQ(features_of(black), 0u);
 }
 
 TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {

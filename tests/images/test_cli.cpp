@@ -147,6 +147,8 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refusal("render " + ok + " --background -1,0,0" + tail, out);
     expect_refusal("render " + ok + " --background 1,,3" + tail, out);
     expect_refusal("render " + ok + " --background nan,0,0" + tail, out);
+    expect_refusal("render " + ok + " --sample-background yes" + tail, out);
+    expect_refusal("render " + ok + " --sample-background" + tail, out);
     expect_refusal("render " + ok + " --frobnicate" + tail, out);
     expect_refusal("render " + ok, out); // no --out
     expect_refusal("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");

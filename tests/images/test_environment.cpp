@@ -32,7 +32,7 @@ TEST(Environment, UniformEnvironmentLightsAConvexSphereByItsAlbedo) {
     s.background = vec3(2.0f, 1.0f, 0.5f);
     s.camera = camera_at(vec3(0), 0.9f);
     for (uint32_t light_samples : {1u, 0u, 2u}) {
-        s.sample_background = light_samples == 2u; // (2: one light sample, the background's too)
+        s.sample_background = light_samples == 2u ? BackgroundSampling::On : BackgroundSampling::Off; // (2: one light sample, the background's too)
         RenderSettings rs;
         rs.width = rs.height = 16;
         rs.spp = 8;
@@ -153,7 +153,7 @@ TEST(Environment, NextEventEstimationAndBsdfSamplingAgree) {
         for (uint32_t i = 2; i < 4; ++i) sky.environment.radiance[j * 16 + i] = vec3(20.0f);
     Scene uniform = s;
     uniform.background = vec3(1.0f, 0.8f, 0.6f);
-    uniform.sample_background = true; // NEE of it too (--sample-background), against BSDF alone
+    uniform.sample_background = BackgroundSampling::On; // NEE of it too (--sample-background), against BSDF alone
     for (const Scene* sc : {&sky, &uniform}) {
         RenderSettings rs;
         rs.width = rs.height = 16;
