@@ -41,6 +41,10 @@ const bool EMISSION_ONLY = (FEATURES & FEATURE_EMISSION_ONLY) != 0u;
 const bool SPHERE_LIST = (FEATURES & FEATURE_SPHERE_LIST) != 0u;
 // A few triangles too (at most TRIANGLE_LIST_MAX, with listed spheres): no tree at all.
 const bool TRIANGLE_LIST = (FEATURES & FEATURE_TRIANGLE_LIST) != 0u;
+// The BVH's leaves hold triangles alone (no spheres, or listed ones), numbered in leaf order
+// (host/render/flatten.cpp): a leaf's primitives are [first, first + count), no index read.
+const bool TREE_OF_TRIANGLES = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIST)) !=
+                               FEATURE_SPHERES;
 // Spheres and no triangle: the triangle code is compiled out, and a scene of listed spheres
 // alone traverses no tree.
 const bool HAS_TRIANGLES = (FEATURES & FEATURE_SPHERES_ONLY) == 0u;

@@ -142,8 +142,9 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
         if (count > 0u) {
             uint i = 0u;
             do {
-                // With the spheres listed the tree holds triangles alone.
-                uint prim = prim_at(first + i);
+                // With the spheres listed, or none, the tree holds triangles alone, numbered
+                // in leaf order (host/render/flatten.cpp): no index to read.
+                uint prim = TREE_OF_TRIANGLES ? first + i : prim_at(first + i);
                 if ((SPHERE_LIST ? intersect_triangle_prim(ray, sh, prim, t_min, from, to, hit)
                                  : intersect_prim(ray, sh, prim, t_min, from, to, hit)) &&
                     any_hit)

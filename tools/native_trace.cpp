@@ -103,13 +103,16 @@ int closest(const FlatScene& f, const Ray& r) {
             if (triangle(r, f.triangles[i], best, t)) best = t, hit = int(i);
         }
     if (f.prim_index.empty() || box_entry(r, f.nodes[0], best) >= 1e30f) return hit;
+    // A tree of triangles alone is numbered in leaf order (host/render/flatten.cpp), as the
+    // kernel reads it: a leaf's triangles are [left_first, left_first + count).
+    const bool tree_of_triangles = f.spheres.empty() || f.spheres_listed;
     uint32_t stack[drt::gpu::BVH_STACK_SIZE];
     uint32_t sp = 0, node = 0;
     for (;;) {
         const drt::gpu::BvhNode& n = f.nodes[node];
         if (n.count > 0) {
             for (uint32_t i = 0; i < n.count; ++i) {
-                uint32_t p = f.prim_index[n.left_first + i];
+                uint32_t p = tree_of_triangles ? n.left_first + i : f.prim_index[n.left_first + i];
                 float t;
                 bool h = p < nt ? triangle(r, f.triangles[p], best, t)
                                 : sphere(r, f.spheres[p - nt], best, t);

@@ -12,6 +12,46 @@
 #include "render/textures.h"
 
 namespace drt {
+namespace {
+
+template <class T> void permute(std::vector<T>& v, const std::vector<uint32_t>& old_of_new) {
+    if (v.empty()) return;
+    std::vector<T> out(old_of_new.size());
+    for (size_t k = 0; k < old_of_new.size(); ++k) out[k] = v[old_of_new[k]];
+    v = std::move(out);
+}
+
+// Renumbers the triangles in the order the BVH's leaves name them, and every table by
+// triangle with them. In a tree of triangles alone prim_index becomes the identity, so the
+// traversal reads a leaf's triangles at [first, first + count) without it (bvh.glsl,
+// TREE_OF_TRIANGLES: one texel fetch fewer per triangle tested), and a leaf's triangles lie
+// together in memory. A tree that holds spheres too keeps the index, renumbered.
+void order_triangles_as_leaves(FlatScene& f) {
+    const uint32_t nt = uint32_t(f.triangles.size());
+    std::vector<uint32_t> new_of_old(nt, gpu::NONE), old_of_new;
+    old_of_new.reserve(nt);
+    for (uint32_t p : f.prim_index)
+        if (p < nt && new_of_old[p] == gpu::NONE) {
+            new_of_old[p] = uint32_t(old_of_new.size());
+            old_of_new.push_back(p);
+        }
+    for (uint32_t p = 0; p < nt; ++p) // listed triangles (no tree) keep their order
+        if (new_of_old[p] == gpu::NONE) {
+            new_of_old[p] = uint32_t(old_of_new.size());
+            old_of_new.push_back(p);
+        }
+    permute(f.triangles, old_of_new);
+    permute(f.normals, old_of_new);
+    permute(f.uvs, old_of_new);
+    permute(f.colors, old_of_new);
+    permute(f.tangents, old_of_new);
+    for (uint32_t& p : f.prim_index)
+        if (p < nt) p = new_of_old[p];
+    for (gpu::AreaLight& l : f.lights)
+        if (l.kind == gpu::LIGHT_TRIANGLE) l.prim = new_of_old[l.prim];
+}
+
+} // namespace
 
 FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     FlatScene f;
@@ -49,6 +89,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     f.uvs = std::move(textures.uvs);
     f.colors = std::move(textures.colors);
     f.tangents = std::move(textures.tangents);
+    order_triangles_as_leaves(f);
     pack_environment(scene.environment, f);
     // Auto: when the background is the only light, next-event estimation has nothing else to
     // aim at, and Mitsuba 3 samples a constant emitter the same way; beside other lights the
