@@ -107,6 +107,20 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
     if (f.spheres_listed && s.spheres.size() > gpu::SPHERE_LIST_MAX) broken("sphere list too long");
     for (uint32_t p : f.prim_index)
         if (p >= f.prim_index.size()) broken("BVH primitive index out of range");
+    // A tree of triangles alone is read without its index (bvh.glsl, TREE_OF_TRIANGLES): the
+    // triangles must be numbered in leaf order.
+    if (s.spheres.empty() || f.spheres_listed)
+        for (size_t k = 0; k < f.prim_index.size(); ++k)
+            if (f.prim_index[k] != k) broken("triangles not in leaf order");
+    // Each area light and its primitive name each other.
+    for (size_t i = 0; i < f.lights.size(); ++i) {
+        const gpu::AreaLight& l = f.lights[i];
+        const bool triangle = l.kind == gpu::LIGHT_TRIANGLE;
+        if (l.prim >= (triangle ? f.triangles.size() : f.spheres.size()))
+            broken("light's primitive out of range");
+        if ((triangle ? f.triangles[l.prim].light : f.spheres[l.prim].light) != i)
+            broken("light and primitive disagree");
+    }
     if (f.nodes.empty()) broken("BVH without a root");
     for (const gpu::TextureInfo& t : f.textures)
         if (uint64_t(t.offset) + uint64_t(t.width) * t.height > f.texels.size())
