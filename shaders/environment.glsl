@@ -5,9 +5,10 @@
 // rows and a conditional cdf per row, pdf over the square / (2 pi^2 sin(theta)) per solid
 // angle (pbrt-v3 14.2.4). Directions follow Mitsuba 3's envmap (docs/conventions.md,
 // "Background"): u = 0 towards -Z, u = 1/4 towards +X, v = 0 at +Y.
-// Uniform (the background), compiled in only with --sample-background or DRT_ALL_FEATURES
-// (scene_features() leaves a uniform background to BSDF sampling, whose cosine density is
-// already the best for it): directions cosine-weighted about the shading normal, pdf cos / pi
+// Uniform (the background), compiled in where it is the scene's only light, with
+// --sample-background on, or with DRT_ALL_FEATURES (beside other lights flatten() leaves it to
+// BSDF sampling, whose cosine density is already the best for it): directions cosine-weighted
+// about the shading normal, pdf cos / pi
 // (for a constant emitter, the product of emission and cosine exactly), defined for every
 // direction from the vertex, so a BSDF-sampled miss can be weighed against it (Path.prev_n).
 #ifndef DRT_ENVIRONMENT_GLSL
