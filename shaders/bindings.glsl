@@ -39,7 +39,7 @@ const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
 const bool EMISSION_ONLY = (FEATURES & FEATURE_EMISSION_ONLY) != 0u;
 // The spheres (at most SPHERE_LIST_MAX) are outside the BVH, tested one by one (bvh.glsl).
 const bool SPHERE_LIST = (FEATURES & FEATURE_SPHERE_LIST) != 0u;
-// A few triangles too (at most TRIANGLE_LIST_MAX, with listed spheres): no tree at all.
+// A few triangles too (at most TRIANGLE_LIST_MAX, beside listed spheres or none): no tree.
 const bool TRIANGLE_LIST = (FEATURES & FEATURE_TRIANGLE_LIST) != 0u;
 // The BVH's leaves hold triangles alone (no spheres, or listed ones), numbered in leaf order
 // (host/render/flatten.cpp): a leaf's primitives are [first, first + count), no index read.

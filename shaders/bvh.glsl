@@ -83,15 +83,17 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 any_hit)
                 return true;
         } while (++j < globals.num_spheres);
-        if (TRIANGLE_LIST) {
-            // And a few triangles, one by one as well: no tree.
-            uint k = 0u;
-            if (globals.num_triangles > 0u) do {
-                if (intersect_triangle_prim(ray, sh, k, t_min, from, to, hit) && any_hit)
-                    return true;
-            } while (++k < globals.num_triangles);
-            return hit.prim != NONE;
-        }
+    }
+    if (TRIANGLE_LIST) {
+        // A few triangles, one by one as well (beside listed spheres or none): no tree.
+        uint k = 0u;
+        if (globals.num_triangles > 0u) do {
+            if (intersect_triangle_prim(ray, sh, k, t_min, from, to, hit) && any_hit)
+                return true;
+        } while (++k < globals.num_triangles);
+        return hit.prim != NONE;
+    }
+    if (SPHERE_LIST) {
         // No tree (the spheres were all; with DRT_ALL_FEATURES the triangle code stays in).
         if (!HAS_TRIANGLES || globals.num_triangles == 0u) return hit.prim != NONE;
     } else if (globals.num_triangles + globals.num_spheres == 0u) {

@@ -90,8 +90,8 @@ DRT_CONST uint FEATURE_SPHERES_ONLY = 1u << 17; // spheres and no triangle: tria
 // The images' texels are more than TEXEL_SPLIT: the rest are in BINDING_TEXELS_HIGH. Like
 // FEATURE_SPHERE_LIST, a property of the flattened scene (FlatScene::texel_split).
 DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
-// At most TRIANGLE_LIST_MAX triangles and listed spheres: no tree at all, every ray tests each
-// triangle too (bvh.glsl). A property of the flattened scene (FlatScene::triangles_listed).
+// At most TRIANGLE_LIST_MAX triangles beside listed spheres or none: no tree at all, every ray
+// tests each triangle too (bvh.glsl). A property of the flattened scene (FlatScene::triangles_listed).
 DRT_CONST uint FEATURE_TRIANGLE_LIST = 1u << 19;
 DRT_CONST uint FEATURE_COUNT = 20; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;

@@ -63,9 +63,11 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
 
     std::vector<Aabb> bounds = primitive_bounds(scene, moving);
     f.spheres_listed = !scene.spheres.empty() && scene.spheres.size() <= gpu::SPHERE_LIST_MAX;
-    f.triangles_listed = f.spheres_listed && !scene.triangles.empty() &&
+    f.triangles_listed = (f.spheres_listed || scene.spheres.empty()) &&
+                         !scene.triangles.empty() &&
                          scene.triangles.size() <= gpu::TRIANGLE_LIST_MAX;
-    if (f.spheres_listed) bounds.resize(f.triangles_listed ? 0 : scene.triangles.size());
+    if (f.triangles_listed) bounds.clear();
+    else if (f.spheres_listed) bounds.resize(scene.triangles.size());
     f.bvh = build_bvh(bounds, bvh_options);
     // Traversal packs a node's first child or primitive into 32 - NODE_REF_COUNT_BITS bits.
     if (f.bvh.nodes.size() >= (size_t(1) << (32 - gpu::NODE_REF_COUNT_BITS)))

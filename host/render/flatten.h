@@ -46,7 +46,8 @@ struct FlatScene {
     // alone, and every ray tests each sphere (shaders/bvh.glsl, FEATURE_SPHERE_LIST): on
     // lavapipe a leaf that may hold either kind runs both tests for each primitive.
     bool spheres_listed = false;
-    // With listed spheres, at most gpu::TRIANGLE_LIST_MAX triangles are listed too: no tree.
+    // At most gpu::TRIANGLE_LIST_MAX triangles, beside listed spheres or none, are listed too:
+    // no tree.
     bool triangles_listed = false;
     Bvh bvh; // the tree's statistics (its arrays are moved into nodes and prim_index)
 };

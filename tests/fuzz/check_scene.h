@@ -102,7 +102,8 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
     const size_t in_tree = (f.triangles_listed ? 0 : s.triangles.size()) +
                            (f.spheres_listed ? 0 : s.spheres.size());
     if (f.prim_index.size() != in_tree) broken("BVH primitives");
-    if (f.triangles_listed && (!f.spheres_listed || s.triangles.size() > gpu::TRIANGLE_LIST_MAX))
+    if (f.triangles_listed && ((!f.spheres_listed && !s.spheres.empty()) ||
+                               s.triangles.size() > gpu::TRIANGLE_LIST_MAX))
         broken("triangle list");
     if (f.spheres_listed && s.spheres.size() > gpu::SPHERE_LIST_MAX) broken("sphere list too long");
     for (uint32_t p : f.prim_index)

@@ -20,11 +20,12 @@ Triangle triangle(uint32_t material) {
     return t;
 }
 
-// One diffuse triangle, materials [default, diffuse], seen by a pinhole with a closed shutter.
+// Diffuse triangles, materials [default, diffuse], seen by a pinhole with a closed shutter: one
+// more than the list takes (TRIANGLE_LIST_MAX), so that they have a tree.
 Scene plain() {
     Scene s;
     s.materials = {Material{}, Material{}};
-    s.triangles.push_back(triangle(1));
+    s.triangles.assign(gpu::TRIANGLE_LIST_MAX + 1, triangle(1));
     return s;
 }
 
@@ -37,15 +38,11 @@ const Case CASES[] = {
     // Up to SPHERE_LIST_MAX spheres stay out of the BVH (flatten.h); more go in.
     {gpu::FEATURE_SPHERES,
      [](Scene& s) { s.spheres.resize(gpu::SPHERE_LIST_MAX + 1); }},
-    // A listed sphere beside the one triangle lists the triangle as well (at most
-    // TRIANGLE_LIST_MAX); beside more triangles they keep their tree.
-    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST,
-     [](Scene& s) {
-         s.triangles.resize(gpu::TRIANGLE_LIST_MAX + 1, s.triangles[0]);
-         s.spheres.push_back(Sphere{});
-     }},
-    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST,
-     [](Scene& s) { s.spheres.push_back(Sphere{}); }},
+    // A listed sphere beside more triangles than the list takes: they keep their tree.
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST, [](Scene& s) { s.spheres.push_back({}); }},
+    // At most TRIANGLE_LIST_MAX triangles and no sphere are listed: no tree (beside a listed
+    // sphere too: TexturesOfUnusedMaterialsOrOfSpheresCostNothing).
+    {gpu::FEATURE_TRIANGLE_LIST, [](Scene& s) { s.triangles.resize(gpu::TRIANGLE_LIST_MAX); }},
     {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPHERES_ONLY,
      [](Scene& s) {
          s.triangles.clear();
@@ -95,8 +92,8 @@ const Case CASES[] = {
     // Images of more than 2^27 texels; tests/images/test_textures.cpp splits a small one.
     {gpu::FEATURE_SPLIT_TEXELS, nullptr},
     // An emissive sphere is a sphere and an area light as well.
-    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST |
-         gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SPHERE_LIGHTS,
+    {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_AREA_LIGHTS |
+         gpu::FEATURE_SPHERE_LIGHTS,
      [](Scene& s) {
          s.materials.push_back(Material{});
          s.materials[2].emission = glm::vec3(1.0f);
@@ -182,6 +179,7 @@ TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {
     sphere.material = 2;
     s.spheres.push_back(sphere);
     s.attributes.push_back({});
+    s.triangles.resize(1); // one triangle beside the listed sphere: both listed
     s.triangles[0].attributes = 0;
     EXPECT_EQ(features_of(s),
               gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_TRIANGLE_LIST);

@@ -83,6 +83,22 @@ TEST(ShaderTraverse, ListedTrianglesAndSpheresMatchBruteForce) {
     check_against_brute_force(scene, 14);
 }
 
+// And a few triangles with no sphere at all: listed, no tree.
+TEST(ShaderTraverse, ListedTrianglesAloneMatchBruteForce) {
+    Scene scene = random_scene(gpu::TRIANGLE_LIST_MAX, 0, 15);
+    for (Triangle& t : scene.triangles) { // grown 5x about their centres: enough rays hit them
+        const glm::vec3 c = (t.p[0] + t.p[1] + t.p[2]) / 3.0f;
+        for (glm::vec3& p : t.p) p = c + 5.0f * (p - c);
+    }
+    FlatScene flat = flatten(scene);
+    ASSERT_TRUE(flat.triangles_listed);
+    EXPECT_EQ(flat.prim_index.size(), 0u);
+    check_against_brute_force(scene, 16);
+    ::setenv("DRT_ALL_FEATURES", "1", 1); // the sphere code in as well, with no sphere
+    check_against_brute_force(scene, 17);
+    ::unsetenv("DRT_ALL_FEATURES");
+}
+
 // With every feature forced (DRT_ALL_FEATURES) the triangle code stays in beside listed spheres
 // and an empty tree (which traverse() must then leave alone: its root box is inverted).
 TEST(ShaderTraverse, ListedSpheresAloneMatchBruteForceWithEveryFeatureForced) {
