@@ -11,13 +11,16 @@
 #include "render/motion.h"
 #include "render/textures.h"
 
+#include <numeric>
+
 namespace drt {
 namespace {
 
 template <class T> void permute(std::vector<T>& v, const std::vector<uint32_t>& old_of_new) {
     if (v.empty()) return;
-    std::vector<T> out(old_of_new.size());
-    for (size_t k = 0; k < old_of_new.size(); ++k) out[k] = v[old_of_new[k]];
+    std::vector<T> out;
+    out.reserve(old_of_new.size());
+    for (uint32_t old : old_of_new) out.push_back(v[old]);
     v = std::move(out);
 }
 
@@ -25,28 +28,41 @@ template <class T> void permute(std::vector<T>& v, const std::vector<uint32_t>& 
 // triangle with them. In a tree of triangles alone prim_index becomes the identity, so the
 // traversal reads a leaf's triangles at [first, first + count) without it (bvh.glsl,
 // TREE_OF_TRIANGLES: one texel fetch fewer per triangle tested), and a leaf's triangles lie
-// together in memory. A tree that holds spheres too keeps the index, renumbered.
+// together in memory. A tree that holds spheres too keeps the index, renumbered. Listed
+// triangles (no tree) keep their order.
 void order_triangles_as_leaves(FlatScene& f) {
     const uint32_t nt = uint32_t(f.triangles.size());
-    std::vector<uint32_t> new_of_old(nt, gpu::NONE), old_of_new;
-    old_of_new.reserve(nt);
-    for (uint32_t p : f.prim_index)
-        if (p < nt && new_of_old[p] == gpu::NONE) {
-            new_of_old[p] = uint32_t(old_of_new.size());
-            old_of_new.push_back(p);
-        }
-    for (uint32_t p = 0; p < nt; ++p) // listed triangles (no tree) keep their order
-        if (new_of_old[p] == gpu::NONE) {
-            new_of_old[p] = uint32_t(old_of_new.size());
-            old_of_new.push_back(p);
-        }
+    if (nt == 0 || f.triangles_listed) return;
+    // prim_index is a permutation of the tree's primitives (bvh.h); with spheres in the tree,
+    // its triangles are the ids below nt.
+    const bool triangles_alone = f.prim_index.size() == nt;
+    std::vector<uint32_t> old_of_new;
+    if (triangles_alone) {
+        old_of_new = f.prim_index;
+    } else {
+        old_of_new.reserve(nt);
+        for (uint32_t p : f.prim_index)
+            if (p < nt) old_of_new.push_back(p);
+    }
     permute(f.triangles, old_of_new);
     permute(f.normals, old_of_new);
     permute(f.uvs, old_of_new);
     permute(f.colors, old_of_new);
     permute(f.tangents, old_of_new);
-    for (uint32_t& p : f.prim_index)
-        if (p < nt) p = new_of_old[p];
+    // The inverse, only where something names triangles by id (10M random writes cost a
+    // good part of a second).
+    bool triangle_lights = false;
+    for (const gpu::AreaLight& l : f.lights) triangle_lights |= l.kind == gpu::LIGHT_TRIANGLE;
+    std::vector<uint32_t> new_of_old;
+    if (triangle_lights || !triangles_alone) {
+        new_of_old.resize(nt);
+        for (uint32_t k = 0; k < nt; ++k) new_of_old[old_of_new[k]] = k;
+    }
+    if (triangles_alone)
+        std::iota(f.prim_index.begin(), f.prim_index.end(), 0u);
+    else
+        for (uint32_t& p : f.prim_index)
+            if (p < nt) p = new_of_old[p];
     for (gpu::AreaLight& l : f.lights)
         if (l.kind == gpu::LIGHT_TRIANGLE) l.prim = new_of_old[l.prim];
 }
