@@ -759,7 +759,11 @@ TEST(GltfMotion, QuarterMillionEmptyNodesAndATwoKeyRotationCostLittle) {
         const long long grown = peak_bytes() - before;
         std::printf("[ motion ] 250,000 empty nodes: %.2f s CPU, peak +%lld MiB\n", seconds,
                     grown >> 20);
-        EXPECT_LT(seconds, 1.0 * kSlowdown);
+        // The regression took 12 s (and ran out of 4 GiB); the fixed load takes 0.6-1.0 s of CPU
+        // on the two-core build machines, whose speed drifts by a third from hour to hour (a CI
+        // run read 1.0009 s), so the budget is 3 s: four times below the regression, and the
+        // memory budget below is the sharper guard.
+        EXPECT_LT(seconds, 3.0 * kSlowdown);
         if (measured) {
             EXPECT_LT(grown, (512ll << 20) * (long long)kSlowdown);
         }
