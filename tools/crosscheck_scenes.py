@@ -58,6 +58,10 @@ class Scene:
         self.env = None       # dict(fn=radiance of a local unit direction, width, height, rotate)
         self.motion = {}      # shape index -> the centre at t = 1 (moving_sphere)
         self.expect_mismatch = None  # a reason: the scene is informational (a known difference)
+        self.expect_mismatch_at = {}  # bounces -> a reason, for one row of the scene alone
+
+    def known_difference(self, bounces):
+        return self.expect_mismatch_at.get(bounces, self.expect_mismatch)
 
     # ---- description -------------------------------------------------------------------
     def material(self, name, base=(0.8, 0.8, 0.8), metallic=0.0, roughness=1.0, emission=None,
@@ -464,6 +468,12 @@ def point_light():
     s.sphere([0.2, 0.5, 0.2], 0.5, s.material("orange", (0.8, 0.4, 0.1)))
     s.point([-0.8, 1.8, 0.8], 6.0, color=(1.0, 0.9, 0.8))
     s.set_camera([0, 1.3, 4.0], [0, 0.5, 0], yfov=0.8)
+    # Mitsuba's shadow rays leave from p + 8.94e-5 (1 + max |p|) n (its RayEpsilon, about
+    # 2.7e-4 units here); drt's leave from the error bound's offset (pbrt-v4 6.8.6), about 1e-7.
+    # The hard shadow's outline moves with it, which at 2048 spp is resolvable. With Mitsuba's
+    # offset patched into drt's shadow rays this row passes (docs/crosscheck.md).
+    s.expect_mismatch_at[1] = ("Mitsuba's fixed shadow-ray epsilon moves the hard shadow's "
+                               "outline; with it, drt matches")
     return s
 
 
