@@ -657,7 +657,7 @@ TEST_F(GltfFileAccess, AFileInMemoryReachesNoFiles) {
 // A rotating node (two keys, 0 to 180 degrees about +Z over the shutter [0, 1]) that carries a
 // triangle, a camera, and `empty` nodes that carry nothing, as `children` of the rotating node
 // or as roots.
-std::string spinning_scene(size_t empty, bool children) {
+std::string spinning_scene(size_t empty, bool children, bool spinning = true) {
     Bytes b;
     const std::vector<float> pos = {1, 0, 0, 2, 0, 0, 1, 1, 0}, times = {0, 1};
     const std::vector<float> rot = {0, 0, 0, 1, 0, 0, 1, 0}; // identity, 180 degrees about +Z
@@ -676,9 +676,10 @@ std::string spinning_scene(size_t empty, bool children) {
     doc["cameras"] = {{{"type", "perspective"},
                        {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}},
                        {"extras", {{"drt", {{"shutterOpen", 0}, {"shutterClose", 1}}}}}}};
-    doc["animations"] = {
-        {{"samplers", {{{"input", 1}, {"output", 2}}}},
-         {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}};
+    if (spinning)
+        doc["animations"] = {
+            {{"samplers", {{{"input", 1}, {"output", 2}}}},
+             {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}};
     // Written as text: building 250,000 json objects would cost the test more than the load.
     std::string nodes = R"([{"mesh": 0)";
     if (children && empty > 0) {
@@ -746,10 +747,22 @@ constexpr double kSlowdown = 1.0;
 TEST(GltfMotion, QuarterMillionEmptyNodesAndATwoKeyRotationCostLittle) {
     // Before, a rotation active during the shutter posed every node at every sample time
     // (keys x all nodes x 120 bytes): this scene exhausted 4 GiB in 12 s. Now only the rotating
-    // node's triangle is posed. Budgets: CPU time of this thread, and the growth of the peak
-    // resident size (the whole load: JSON, tinygltf's 250,000 nodes, the scene).
+    // node's triangle is posed. Budgets: CPU time of this thread against the same load without
+    // the animation, and the growth of the peak resident size (the whole load: JSON,
+    // tinygltf's 250,000 nodes, the scene).
     for (bool children : {false, true}) {
         SCOPED_TRACE(children ? "empty children of the rotating node" : "empty roots");
+        // The still twin first, timed the same way: the build machines' speed drifts by a third
+        // within an hour (a fixed budget of 1 s failed a CI run at 1.0009 s), the two loads a
+        // second apart drift together.
+        double still_seconds = 0.0;
+        {
+            const std::string still = spinning_scene(250000, children, false);
+            const double t0 = cpu_seconds();
+            const Scene twin = load_text(still);
+            still_seconds = cpu_seconds() - t0;
+            ASSERT_TRUE(twin.motions.empty());
+        }
         const std::string text = spinning_scene(250000, children);
         const bool measured = reset_peak();
         const long long before = resident_bytes();
@@ -757,13 +770,11 @@ TEST(GltfMotion, QuarterMillionEmptyNodesAndATwoKeyRotationCostLittle) {
         const Scene s = load_text(text);
         const double seconds = cpu_seconds() - t0;
         const long long grown = peak_bytes() - before;
-        std::printf("[ motion ] 250,000 empty nodes: %.2f s CPU, peak +%lld MiB\n", seconds,
-                    grown >> 20);
-        // The regression took 12 s (and ran out of 4 GiB); the fixed load takes 0.6-1.0 s of CPU
-        // on the two-core build machines, whose speed drifts by a third from hour to hour (a CI
-        // run read 1.0009 s), so the budget is 3 s: four times below the regression, and the
-        // memory budget below is the sharper guard.
-        EXPECT_LT(seconds, 3.0 * kSlowdown);
+        std::printf("[ motion ] 250,000 empty nodes: %.2f s CPU (%.2f s still), peak +%lld MiB\n",
+                    seconds, still_seconds, grown >> 20);
+        // The regression took 12 s, 20 times the still load; the rotation costs at most half
+        // as much again as reading the nodes, with a quarter of a second for the timer's noise.
+        EXPECT_LT(seconds, 1.5 * still_seconds + 0.25 * kSlowdown);
         if (measured) {
             EXPECT_LT(grown, (512ll << 20) * (long long)kSlowdown);
         }
