@@ -17,6 +17,7 @@ find_package(glfw3 REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(SPIRV-Tools-opt REQUIRED) # Debian spirv-tools: freezing specialisation constants (host/vk/specialize.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(GTest REQUIRED)
@@ -126,6 +127,7 @@ add_library(drt_core STATIC
   host/vk/context.cpp
   host/vk/device_select.cpp
   host/vk/pipeline.cpp
+  host/vk/specialize.cpp
   host/vk/swapchain.cpp
   host/vk/timer.cpp)
 if(DRT_TINYGLTF_FROM_HEADER)
@@ -141,7 +143,8 @@ target_include_directories(drt_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOUR
 target_compile_options(drt_core PRIVATE ${DRT_WARNINGS})
 target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
 target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm ${DRT_TINYGLTF}
-                      nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw)
+                      nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw
+                      SPIRV-Tools-opt)
 
 add_executable(drt host/app/main.cpp)
 target_compile_options(drt PRIVATE ${DRT_WARNINGS})

@@ -2,6 +2,7 @@
 #include "vk/pipeline.h"
 
 #include "error.h"
+#include "vk/specialize.h"
 
 #include <string>
 
@@ -29,6 +30,12 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const uint32_t> spirv,
     pli.pPushConstantRanges = &range;
     check(vkCreatePipelineLayout(ctx.device, &pli, nullptr, &layout_), "vkCreatePipelineLayout");
 
+    // The constants frozen into the module where SPIRV-Tools can (specialize.h): lavapipe then
+    // compiles only the code the scene uses. Otherwise Vulkan specialises it.
+    std::vector<uint32_t> frozen;
+    if (!specialization.empty() && freezing_specialization())
+        frozen = freeze_specialization(spirv, specialization);
+    if (!frozen.empty()) spirv = frozen;
     VkShaderModuleCreateInfo smi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     smi.codeSize = spirv.size_bytes();
     smi.pCode = spirv.data();
@@ -45,7 +52,7 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const uint32_t> spirv,
     cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     cpi.stage.module = module;
     cpi.stage.pName = "main";
-    cpi.stage.pSpecializationInfo = specialization.empty() ? nullptr : &spec;
+    cpi.stage.pSpecializationInfo = specialization.empty() || !frozen.empty() ? nullptr : &spec;
     cpi.layout = layout_;
     VkResult r = vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &cpi, nullptr, &pipeline_);
     vkDestroyShaderModule(ctx.device, module, nullptr);

@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +87,48 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
     // The same estimators but for the order of a few branches: within a few per cent at 16
     // spp over 768 pixels (the scene's mean is dominated by its lit walls).
     EXPECT_NEAR(forced / specialised, 1.0, 0.05) << forced << " against " << specialised;
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+}
+
+} // namespace
+} // namespace drt::test
+
+namespace drt::test {
+namespace {
+
+// Pipelines freeze their specialisation constants into the SPIR-V (host/vk/specialize.h);
+// the image must be the one Vulkan's own specialisation gives, bit for bit, for the render
+// kernel with each sampler and for the adaptive sampler's kernels. The default scene has every
+// effect; tests/data/textured adds textures, normal maps and alpha.
+TEST(Validation, FrozenSpecialisationRendersTheBitsVulkansDoes) {
+    for (const std::string& file : {std::string(DRT_SCENES) + "/default.gltf",
+                                   std::string(DRT_TEST_DATA) + "/textured/textured.gltf"}) {
+        Scene scene = load_gltf(file);
+        FlatScene flat = flatten(scene);
+        for (uint32_t sampler :
+             {gpu::SAMPLER_JITTERED, gpu::SAMPLER_SOBOL, gpu::SAMPLER_ADAPTIVE}) {
+            SCOPED_TRACE(file + " sampler " + std::to_string(sampler));
+            RenderSettings rs;
+            rs.width = 24;
+            rs.height = 16;
+            rs.spp = 4;
+            rs.max_bounces = 4;
+            rs.sampler = sampler;
+            auto image = [&](bool frozen) {
+                if (!frozen) ::setenv("DRT_FREEZE_SPECIALIZATION", "0", 1);
+                std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
+                ::unsetenv("DRT_FREEZE_SPECIALIZATION");
+                r->render(rs.spp);
+                return r->image();
+            };
+            const std::vector<float> frozen = image(true), vulkan = image(false);
+            ASSERT_EQ(frozen.size(), vulkan.size());
+            double sum = 0.0;
+            for (float v : frozen) sum += v;
+            EXPECT_GT(sum, 0.0); // a picture, not two black images
+            EXPECT_TRUE(std::memcmp(frozen.data(), vulkan.data(), frozen.size() * 4) == 0);
+        }
+    }
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 
