@@ -8,9 +8,9 @@
 // Uniform (the background), compiled in where it is the scene's only light, with
 // --sample-background on, or with DRT_ALL_FEATURES (beside other lights flatten() leaves it to
 // BSDF sampling, whose cosine density is already the best for it): directions cosine-weighted
-// about the shading normal, pdf cos / pi
-// (for a constant emitter, the product of emission and cosine exactly), defined for every
-// direction from the vertex, so a BSDF-sampled miss can be weighed against it (Path.prev_n).
+// about the shading normal, pdf cos / pi (for a constant emitter, the product of emission and
+// cosine exactly), defined for every direction from the vertex, so a BSDF-sampled miss can be
+// weighed against it (Path.prev_n).
 #ifndef DRT_ENVIRONMENT_GLSL
 #define DRT_ENVIRONMENT_GLSL
 

@@ -91,7 +91,8 @@ DRT_CONST uint FEATURE_SPHERES_ONLY = 1u << 17; // spheres and no triangle: tria
 // FEATURE_SPHERE_LIST, a property of the flattened scene (FlatScene::texel_split).
 DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
 // At most TRIANGLE_LIST_MAX triangles beside listed spheres or none: no tree at all, every ray
-// tests each triangle too (bvh.glsl). A property of the flattened scene (FlatScene::triangles_listed).
+// tests each triangle too (bvh.glsl). A property of the flattened scene
+// (FlatScene::triangles_listed).
 DRT_CONST uint FEATURE_TRIANGLE_LIST = 1u << 19;
 DRT_CONST uint FEATURE_COUNT = 20; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
@@ -119,9 +120,13 @@ DRT_CONST uint SAMPLER_JITTERED = 2;
 DRT_CONST uint SAMPLER_SOBOL = 3;
 DRT_CONST uint SAMPLER_ADAPTIVE = 4;
 
-// Kernel workgroup size (both render kernels). 8x8 keeps neighbouring rays coherent.
+// Kernel workgroup size (both render kernels). 8x8 keeps neighbouring rays coherent; render.comp
+// gives each eight invocations a 4 x 2 block of pixels, so the sides hold whole blocks.
 DRT_CONST uint WORKGROUP_SIZE_X = 8;
 DRT_CONST uint WORKGROUP_SIZE_Y = 8;
+#ifdef __cplusplus
+static_assert(WORKGROUP_SIZE_X % 4 == 0 && WORKGROUP_SIZE_Y % 2 == 0);
+#endif
 
 // Stack of the BVH traversal: the host refuses a tree deeper than this.
 DRT_CONST uint BVH_STACK_SIZE = 64;

@@ -18,9 +18,12 @@ void main() {
     load_globals();
     // lavapipe runs a workgroup's invocations eight at a time in x-major order: an 8 x 1 row
     // of pixels. Rearranged into 4 x 2 blocks, a subgroup's camera rays lie closer together.
+    // Block b of the workgroup (layout.h asserts that its sides hold whole blocks).
     uint i = gl_LocalInvocationIndex;
-    uvec2 local = uvec2((i >> 3u & 1u) * 4u + (i & 3u), (i >> 4u) * 2u + (i >> 2u & 1u));
-    uvec2 px = gl_WorkGroupID.xy * gl_WorkGroupSize.xy + local + uvec2(params.tile_x, params.tile_y);
+    uint b = i / 8u, across = WORKGROUP_SIZE_X / 4u;
+    uvec2 local = uvec2(b % across * 4u + (i & 3u), b / across * 2u + (i >> 2u & 1u));
+    uvec2 px = gl_WorkGroupID.xy * gl_WorkGroupSize.xy + local +
+               uvec2(params.tile_x, params.tile_y);
     if (px.x >= globals.width || px.y >= globals.height) return;
     // The sampler is keyed by the frame's pixel index, the film by the pixel's slot in the
     // film's region, so a region renders exactly the samples the whole frame would.
