@@ -1,6 +1,7 @@
 // animation.cpp — poses a Rig at a time t: samples each channel (clamped to its key range;
-// LINEAR lerp / quaternion slerp, STEP holds the earlier key, CUBICSPLINE approximated as
-// LINEAR on its keyframe values), composes local T * R * S and walks parents to world matrices.
+// LINEAR lerp / quaternion slerp, STEP holds the earlier key, CUBICSPLINE the cubic Hermite
+// spline of its values and tangents), composes local T * R * S and walks parents to world
+// matrices.
 #include "scene/animation.h"
 
 #include "scene/limits.h"
@@ -41,6 +42,24 @@ glm::vec4 sample_channel(const Channel& c, float t) {
     if (c.interpolation == Interpolation::Step) return c.values[k];
     float span = c.times[k1] - c.times[k];
     float u = span > 0.0f ? (t - c.times[k]) / span : 0.0f;
+    if (c.interpolation == Interpolation::CubicSpline && c.in_tangents.size() >= n &&
+        c.out_tangents.size() >= n) {
+        // glTF 2.0, Appendix C "Interpolation", cubic spline: the Hermite basis in u, the
+        // tangents (per second) scaled by the interval's length. A rotation is the same
+        // polynomial in each component, then normalised, with no shorter-arc flip: the
+        // spline's own signs are the path.
+        const float u2 = u * u, u3 = u2 * u;
+        glm::vec4 v = (2.0f * u3 - 3.0f * u2 + 1.0f) * c.values[k] +
+                      span * (u3 - 2.0f * u2 + u) * c.out_tangents[k] +
+                      (-2.0f * u3 + 3.0f * u2) * c.values[k1] +
+                      span * (u3 - u2) * c.in_tangents[k1];
+        if (c.path == ChannelPath::Rotation) {
+            const float len = glm::length(v);
+            // A spline through zero has no rotation there; apply_channel keeps the rest one.
+            if (len > 0.0f && std::isfinite(len)) v /= len;
+        }
+        return v;
+    }
     if (c.path == ChannelPath::Rotation) {
         const glm::vec4& a = c.values[k];
         const glm::vec4& b = c.values[k1];
@@ -226,6 +245,24 @@ float turn_degrees(const glm::mat4& a, const glm::mat4& b) {
     return glm::degrees(std::acos(cos_angle));
 }
 
+// Whether the path from a through m to b (a target's world matrices at two sample times and
+// halfway between them) strays from the linear interpolation of a and b, which the device
+// draws, by more than MOTION_MAX_SAGITTA: the origin by that fraction of `reach` (how far the
+// target travels over the shutter), an axis by that fraction of its length. An arc of at most
+// MOTION_MAX_STEP_DEGREES strays by 4e-5 of its radius, so rotations split on their angle
+// alone; this catches paths that bend (a spline) or change speed (an eased one, which a
+// linear interpolation in time misplaces though its points lie on one line). The floor of a
+// few float steps of the values keeps rounding from splitting a straight path forever.
+bool strays(const glm::mat4& a, const glm::mat4& m, const glm::mat4& b, float reach) {
+    for (int c = 0; c < 4; ++c) {
+        const glm::vec3 pm(m[c]);
+        const float off = glm::length(pm - 0.5f * (glm::vec3(a[c]) + glm::vec3(b[c])));
+        const float scale = c == 3 ? reach : glm::length(pm);
+        if (off > MOTION_MAX_SAGITTA * scale + 1e-6f * (glm::length(pm) + scale)) return true;
+    }
+    return false;
+}
+
 } // namespace
 
 std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
@@ -235,10 +272,18 @@ std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
     for (const std::vector<uint32_t>& channels : set.channels) {
         for (uint32_t ci : channels) {
             const Channel& c = rig.channels[ci];
-            for (float k : c.times) {
-                if (k > open && k < close) times.push_back(k);
-                if (c.interpolation == Interpolation::Step && k > open && k <= close)
-                    times.push_back(std::nextafter(k, -INFINITY));
+            for (size_t k = 0; k < c.times.size(); ++k) {
+                const float key = c.times[k];
+                if (key > open && key < close) times.push_back(key);
+                if (c.interpolation == Interpolation::Step && key > open && key <= close)
+                    times.push_back(std::nextafter(key, -INFINITY));
+                // A spline may come back to where it began within one interval, where the
+                // midpoint test below sees no bend: its quarters start the search.
+                if (c.interpolation == Interpolation::CubicSpline && k + 1 < c.times.size())
+                    for (int q = 1; q < 4; ++q) {
+                        const float t = key + 0.25f * float(q) * (c.times[k + 1] - key);
+                        if (t > open && t < close) times.push_back(t);
+                    }
             }
         }
     }
@@ -264,30 +309,49 @@ std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
     for (float t : times)
         poses.push_back(pose(t));
 
-    // Split intervals where a target turns too far, until none does or the budget is spent.
+    // Split intervals where a target turns too far or strays, until none does or the budget is
+    // spent. An interval that passed stays passed (its ends do not change, and `reach` only
+    // grows), so each pass tests only the halves of the last one's splits.
+    std::vector<uint8_t> settled(times.size() - 1, 0);
     bool split = true;
     while (split && times.size() < limits::kMaxMotionSamples) {
         split = false;
+        // How far each target's origin gets from where it starts, over the samples so far.
+        std::vector<float> reach(targets, 0.0f);
+        for (const std::vector<glm::mat4>& p : poses)
+            for (size_t n = 0; n < targets; ++n)
+                reach[n] = std::max(reach[n], glm::length(glm::vec3(p[n][3] - poses[0][n][3])));
         std::vector<float> nt = {times[0]};
         std::vector<std::vector<glm::mat4>> np = {poses[0]};
+        std::vector<uint8_t> ns;
         for (size_t i = 0; i + 1 < times.size(); ++i) {
             float mid = 0.5f * (times[i] + times[i + 1]);
             bool wide = mid > times[i] && mid < times[i + 1];
-            float worst = 0.0f;
-            for (size_t n = 0; wide && n < targets; ++n)
-                worst = std::max(worst, turn_degrees(poses[i][n], poses[i + 1][n]));
             const size_t total = nt.size() + (times.size() - i);
-            if (wide && worst > MOTION_MAX_STEP_DEGREES && total < limits::kMaxMotionSamples &&
+            bool halved = false;
+            if (!settled[i] && wide && total < limits::kMaxMotionSamples &&
                 keys_fit(total + 1)) {
-                nt.push_back(mid);
-                np.push_back(pose(mid));
-                split = true;
+                float worst = 0.0f;
+                for (size_t n = 0; n < targets; ++n)
+                    worst = std::max(worst, turn_degrees(poses[i][n], poses[i + 1][n]));
+                std::vector<glm::mat4> at_mid = pose(mid);
+                bool stray = false;
+                for (size_t n = 0; n < targets && !stray; ++n)
+                    stray = strays(poses[i][n], at_mid[n], poses[i + 1][n], reach[n]);
+                if (worst > MOTION_MAX_STEP_DEGREES || stray) {
+                    nt.push_back(mid);
+                    np.push_back(std::move(at_mid));
+                    ns.push_back(0);
+                    split = halved = true;
+                }
             }
             nt.push_back(times[i + 1]);
             np.push_back(poses[i + 1]);
+            ns.push_back(halved ? 0 : 1);
         }
         times = std::move(nt);
         poses = std::move(np);
+        settled = std::move(ns);
     }
     return times;
 }

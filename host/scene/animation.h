@@ -1,6 +1,6 @@
 // animation.h — a glTF node hierarchy with its rest transforms and animation channels, free of
 // tinygltf, and the functions that pose it at a time t: channel sampling (LINEAR with quaternion
-// slerp, STEP) and every node's world matrix. The loader builds a Rig from the file; motion blur
+// slerp, STEP, CUBICSPLINE's Hermite spline) and every node's world matrix. The loader builds a Rig from the file; motion blur
 // poses the same Rig at each ray's time.
 #pragma once
 
@@ -22,8 +22,6 @@ struct NodeRest {
 
 enum class ChannelPath { Translation, Rotation, Scale };
 
-// CubicSpline channels hold only their keyframe values (the tangents dropped) and are sampled
-// like Linear ones: drt approximates them (the loader warns).
 enum class Interpolation { Linear, Step, CubicSpline };
 
 struct Channel {
@@ -32,6 +30,9 @@ struct Channel {
     Interpolation interpolation = Interpolation::Linear;
     std::vector<float> times;      // key times in seconds, non-decreasing, at least one
     std::vector<glm::vec4> values; // one per key: xyz for translation/scale, quaternion xyzw
+    // CubicSpline only, one per key like `values`: the in- and out-tangents, per second.
+    std::vector<glm::vec4> in_tangents;
+    std::vector<glm::vec4> out_tangents;
 };
 
 struct Rig {
@@ -66,6 +67,11 @@ namespace drt {
 // limits::kMaxMotionSamples times are sampled.
 inline constexpr float MOTION_MAX_STEP_DEGREES = 1.0f;
 
+// ... and, for paths that bend or change speed (CUBICSPLINE channels), within this fraction of
+// how far the node travels over the shutter: wherever its world matrix halfway between two
+// samples lies further than that from their average, the interval is split.
+inline constexpr float MOTION_MAX_SAGITTA = 0.0025f;
+
 // The part of a Rig that motion blur poses, so that motion costs what moves: the `targets`
 // (the nodes that carry geometry, a light or the camera) that an animated node moves (itself
 // or an ancestor), and the nodes between them and their animated ancestors. A node outside the
@@ -87,7 +93,8 @@ void pose_moving(const Rig& rig, const MovingSet& set, const std::vector<glm::ma
 
 // Sample times over [open, close] for motion blur: the ends, every key time inside of a channel
 // of the set, each STEP key also just before it (so a jump is kept), and midpoints wherever a
-// target turns by more than MOTION_MAX_STEP_DEGREES between neighbours. `poses[k]` receives the
+// target turns by more than MOTION_MAX_STEP_DEGREES between neighbours or strays from their
+// linear interpolation by more than MOTION_MAX_SAGITTA. `poses[k]` receives the
 // targets' world matrices at times[k]. Throws drt::Error, before allocating them, when targets
 // x times would pass limits::kMaxMotionKeys.
 std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,

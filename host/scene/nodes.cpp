@@ -105,18 +105,28 @@ Channel read_channel(const Model& m, size_t ai, const tinygltf::AnimationChannel
              " keys");
     std::vector<float> v = read_floats(m, size_t(s.output));
     const size_t n = rotation ? 4 : 3;
-    for (size_t k = 0; k < in.count; ++k) {
-        // CUBICSPLINE stores (in-tangent, value, out-tangent) per key: keep the value.
-        const float* p = &v[(k * per_key + (per_key == 3 ? 1 : 0)) * n];
-        glm::vec4 value(p[0], p[1], p[2], rotation ? p[3] : 0.0f);
-        if (!all_finite(glm::vec3(value)) || !std::isfinite(value.w))
+    // Element j of key k: LINEAR and STEP store one value a key, CUBICSPLINE (in-tangent,
+    // value, out-tangent).
+    auto element = [&](size_t k, size_t j) {
+        const float* p = &v[(k * per_key + j) * n];
+        glm::vec4 e(p[0], p[1], p[2], rotation ? p[3] : 0.0f);
+        if (!all_finite(glm::vec3(e)) || !std::isfinite(e.w))
             fail(where + ": keyframe values contain NaN or infinite values");
+        return e;
+    };
+    for (size_t k = 0; k < in.count; ++k) {
+        glm::vec4 value = element(k, per_key == 3 ? 1 : 0);
         if (rotation) {
             float len = glm::length(value);
             if (!(len > 0.0f)) fail(where + ": a rotation keyframe is not a unit quaternion");
+            // The file's unit quaternions, rounded; the tangents are rates and keep their size.
             value /= len;
         }
         c.values.push_back(value);
+        if (per_key == 3) {
+            c.in_tangents.push_back(element(k, 0));
+            c.out_tangents.push_back(element(k, 2));
+        }
     }
     return c;
 }
@@ -233,8 +243,6 @@ Rig build_rig(const Model& m, const std::vector<int32_t>& parent, const std::set
                 fail(label("animation", m.animations[ai].name, ai) + ": unknown target path \"" +
                      ch.target_path + "\"");
             rig.channels.push_back(read_channel(m, ai, ch, unknown, rig.rest, keys));
-            if (rig.channels.back().interpolation == Interpolation::CubicSpline)
-                warnings.add("CUBICSPLINE animation approximated as LINEAR");
             moved.insert(rig.channels.back().node);
             moves = true;
         }

@@ -21,9 +21,10 @@ inline constexpr uint32_t NO_INDEX = 0xffffffffu;
 // How a moving node carries its geometry over the shutter: relative[k] = world(times[k]) *
 // inverse(world(shutter_open)), so geometry stored as posed at shutter_open reaches its pose
 // at times[k] through relative[k]. Between keys the matrices are interpolated linearly (the
-// renderer's definition of the motion): exact for LINEAR translation and scale, and within
-// MOTION_MAX_STEP_DEGREES of the true arc for rotations; STEP keys appear twice, just before
-// and at their time, so jumps stay jumps.
+// renderer's definition of the motion): exact for LINEAR translation and scale, within
+// MOTION_MAX_STEP_DEGREES of the true arc for rotations and within MOTION_MAX_SAGITTA of the
+// distance travelled for CUBICSPLINE paths; STEP keys appear twice, just before and at their
+// time, so jumps stay jumps.
 struct MotionTrack {
     std::vector<float> times;        // non-decreasing, first = shutter_open, last = close
     std::vector<glm::mat4> relative; // one per time

@@ -571,6 +571,106 @@ TEST(GltfAnimation, RotationSlerpsAlongTheShorterArc) {
     EXPECT_NEAR(std::abs(q2.z), want.z, 1e-6f);
 }
 
+drt::Channel cubic_channel(drt::ChannelPath path, std::vector<float> times,
+                           std::vector<glm::vec4> in, std::vector<glm::vec4> values,
+                           std::vector<glm::vec4> out) {
+    drt::Channel c = channel(path, drt::Interpolation::CubicSpline, std::move(times),
+                             std::move(values));
+    c.in_tangents = std::move(in);
+    c.out_tangents = std::move(out);
+    return c;
+}
+
+TEST(GltfAnimation, CubicSplineFollowsTheHermiteSpline) {
+    // Keys at t = 0 and 2 (span 2). x: values 0 -> 1, flat tangents: the smoothstep
+    // 3u^2 - 2u^3. y: out-tangent 1 at the first key: span (u^3 - 2u^2 + u). z: in-tangent 3 at
+    // the second key: 3 span (u^3 - u^2) (glTF 2.0, Appendix C). At t = 0.5, u = 1/4:
+    // x = 0.15625, y = 2 (1/64 - 1/8 + 1/4) = 0.28125, z = 6 (1/64 - 1/16) = -0.28125.
+    auto c = cubic_channel(drt::ChannelPath::Translation, {0.0f, 2.0f},
+                           {{9, 9, 9, 0}, {0, 0, 3, 0}}, {{0, 0, 0, 0}, {1, 0, 0, 0}},
+                           {{0, 1, 0, 0}, {9, 9, 9, 0}});
+    expect_vec(glm::vec3(drt::sample_channel(c, 0.5f)), {0.15625f, 0.28125f, -0.28125f});
+    expect_vec(glm::vec3(drt::sample_channel(c, 1.0f)), {0.5f, 0.25f, -0.75f}); // u = 1/2
+    // Through its values at the keys, held outside them; the first key's in-tangent and the
+    // last's out-tangent (9) play no part.
+    expect_vec(glm::vec3(drt::sample_channel(c, 0.0f)), {0, 0, 0});
+    expect_vec(glm::vec3(drt::sample_channel(c, 2.0f)), {1, 0, 0});
+    expect_vec(glm::vec3(drt::sample_channel(c, -1.0f)), {0, 0, 0});
+    expect_vec(glm::vec3(drt::sample_channel(c, 5.0f)), {1, 0, 0});
+    // Its slope leaving the first key is the out-tangent (per second): (0, 1, 0).
+    const float h = 1e-3f;
+    expect_vec((glm::vec3(drt::sample_channel(c, h)) - glm::vec3(drt::sample_channel(c, 0.0f))) / h,
+               {0, 1, 0}, 3e-3f);
+}
+
+TEST(GltfAnimation, CubicSplineRotationIsNormalised) {
+    const float pi = std::numbers::pi_v<float>;
+    // Flat tangents between 0 and 90 degrees about +Z: halfway the polynomial is the average
+    // of the two quaternions, which normalised is the 45-degree rotation.
+    const glm::vec4 zero(0.0f);
+    auto c = cubic_channel(drt::ChannelPath::Rotation, {0.0f, 1.0f}, {zero, zero},
+                           {quat_z(0), quat_z(pi / 2)}, {zero, zero});
+    glm::vec4 q = drt::sample_channel(c, 0.5f);
+    EXPECT_NEAR(glm::length(q), 1.0f, 1e-6f);
+    EXPECT_NEAR(q.z, quat_z(pi / 4).z, 1e-6f);
+    EXPECT_NEAR(q.w, quat_z(pi / 4).w, 1e-6f);
+    EXPECT_NEAR(glm::length(drt::sample_channel(c, 0.3f)), 1.0f, 1e-6f);
+}
+
+// World-space position of node 0's origin at time t, and as motion blur's piecewise-linear
+// keys give it (the device interpolates the matrices linearly between sample times).
+glm::vec3 true_position(const drt::Rig& rig, float t) { return glm::vec3(drt::pose_nodes(rig, t)[0][3]); }
+
+glm::vec3 keyed_position(const std::vector<float>& times,
+                         const std::vector<std::vector<glm::mat4>>& poses, float t) {
+    size_t k = 0;
+    while (k + 2 < times.size() && times[k + 1] <= t)
+        ++k;
+    const float u = (t - times[k]) / (times[k + 1] - times[k]);
+    return glm::vec3(glm::mix(poses[k][0][3], poses[k + 1][0][3], u));
+}
+
+TEST(GltfAnimation, MotionBlurKeysFollowACurvedPathAndNotAStraightOne) {
+    drt::Rig rig;
+    rig.rest.resize(1);
+    rig.parent = {-1};
+    // There and back within one interval: x = 2 span (2u^3 - 3u^2 + u) with equal tangents 4
+    // (span 1), which is 0 at u = 0, 1/2 and 1, so neither its ends nor its midpoint show
+    // that it moves; its furthest point is x = 4 (2u^3 - 3u^2 + u) at u = 0.211: 0.385.
+    const glm::vec4 zero(0.0f), t4(4, 0, 0, 0);
+    rig.channels = {cubic_channel(drt::ChannelPath::Translation, {0.0f, 1.0f}, {zero, t4},
+                                  {zero, zero}, {t4, zero})};
+    const drt::MovingSet set = drt::moving_set(rig, {0});
+    const std::vector<glm::mat4> fixed = drt::pose_nodes(rig, 0.0f);
+    std::vector<std::vector<glm::mat4>> poses;
+    std::vector<float> times = drt::motion_sample_times(rig, set, fixed, 0.0f, 1.0f, poses);
+    ASSERT_EQ(poses.size(), times.size());
+    ASSERT_GT(times.size(), 8u);
+    float furthest = 0.0f, worst = 0.0f;
+    for (int i = 0; i <= 1000; ++i) {
+        const float t = float(i) / 1000.0f;
+        furthest = std::max(furthest, std::abs(true_position(rig, t).x));
+        worst = std::max(worst, glm::length(keyed_position(times, poses, t) -
+                                            true_position(rig, t)));
+    }
+    EXPECT_NEAR(furthest, 0.3849f, 1e-3f);
+    // Each interval's midpoint is within MOTION_MAX_SAGITTA of the 0.385 the node travels
+    // from its linear interpolation. A quadratic strays most at its midpoint; a cubic's
+    // antisymmetric part, which the midpoint cannot see, is smaller still on short intervals:
+    // allow 2x.
+    EXPECT_LT(worst, 2.0f * drt::MOTION_MAX_SAGITTA * 0.385f);
+    EXPECT_LT(times.size(), 100u); // and no more samples than that takes
+    std::printf("[ motion ] cubic there and back: %zu sample times, worst %.2g\n", times.size(),
+                double(worst));
+
+    // A straight LINEAR translation needs its ends alone.
+    rig.channels = {channel(drt::ChannelPath::Translation, drt::Interpolation::Linear,
+                            {0.0f, 1.0f}, {{1e4f, 0, 0, 0}, {1e4f + 3.0f, 2.0f, 0, 0}})};
+    times = drt::motion_sample_times(rig, drt::moving_set(rig, {0}), drt::pose_nodes(rig, 0.0f),
+                                     0.0f, 1.0f, poses);
+    EXPECT_EQ(times.size(), 2u);
+}
+
 TEST(GltfAnimation, PoseNodesComposesParentsAtTimeT) {
     const float pi = std::numbers::pi_v<float>;
     drt::Rig rig;
@@ -610,7 +710,7 @@ TEST(GltfAnimation, SceneIsPosedAtTheCamerasShutterOpen) {
     Scene start = load("drt/animated.gltf"); // camera "start": shutterOpen 0
     EXPECT_EQ(start.animation_count, 3u);
     EXPECT_EQ(start.animated_nodes, 4u);
-    EXPECT_TRUE(has_warning(start, "CUBICSPLINE"));
+    EXPECT_FALSE(has_warning(start, "CUBICSPLINE")); // drt follows the spline (below)
     ASSERT_EQ(start.spheres.size(), 3u);
     expect_vec(sphere_of(start, 0)->center, {0, 0, 0});
     EXPECT_FLOAT_EQ(sphere_of(start, 1)->radius, 1.0f);
@@ -622,8 +722,15 @@ TEST(GltfAnimation, SceneIsPosedAtTheCamerasShutterOpen) {
     EXPECT_EQ(late.camera.shutter_close, 2.0f);
     expect_vec(sphere_of(late, 0)->center, {1, 2, 0});   // LINEAR midpoint of (0,0,0)..(2,4,0)
     EXPECT_FLOAT_EQ(sphere_of(late, 1)->radius, 3.0f);   // STEP reached its second key
-    expect_vec(sphere_of(late, 3)->center, {4, -10, 0}); // CUBICSPLINE: its keyframe value
+    expect_vec(sphere_of(late, 3)->center, {4, -10, 0}); // CUBICSPLINE: its last key's value
     expect_vec(late.triangles[0].p[1], {0, 1, -10});     // 90 degrees about +Z
+
+    // At t = 0.25 the CUBICSPLINE node follows its spline, not the chord between its keys:
+    // values x 0 -> 4, out-tangent 5 at the first key, in-tangent 5 at the second (span 1),
+    // u = 1/4: x = 5 (u^3 - 2u^2 + u) + 4 (3u^2 - 2u^3) + 5 (u^3 - u^2)
+    //            = 0.703125 + 0.625 - 0.234375 = 1.09375 (a straight line: 1).
+    Scene quarter = load("drt/animated.gltf", "quarter"); // shutter [0.25, 0.25]
+    expect_vec(sphere_of(quarter, 3)->center, {1.09375f, -10, 0});
 }
 
 } // namespace

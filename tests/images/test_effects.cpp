@@ -3,6 +3,7 @@
 // thin-lens circle of confusion), fuzzy metal, glass, motion blur (time-averaged coverage),
 // diffuse interreflection (pbrt's furnace) and punctual lights.
 #include "images/helpers.h"
+#include "scene/animation.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -321,6 +322,57 @@ TEST(MotionBlur, MovingSphereLeavesItsTimeAveragedCoverage) {
     EXPECT_EQ(pixel(im, 32, 4).x, 1.0f);
     EXPECT_EQ(pixel(im, 20, 4).x, 0.0f); // x = -1.44: outside, never blurred
     EXPECT_EQ(pixel(im, 43, 4).x, 0.0f); // x = 1.44
+}
+
+TEST(MotionBlur, SplinePathIsFollowedBetweenItsKeys) {
+    // A CUBICSPLINE translation that leaves x = 0 and comes back within the shutter [0, 1]: both
+    // keys at x = 0, both tangents 8 per second, so c(t) = 8 (2t^3 - 3t^2 + t) (glTF 2.0,
+    // Appendix C), out to +0.770 at t = 0.211 and to -0.770 at t = 0.789. Motion blur keys it
+    // as the loader does (host/scene/animation.cpp); drawn as the chord between its keys the
+    // sphere would stand still. Seen from afar as in the test above, a point x on the path is
+    // covered for the fraction of the shutter in which |x - c(t)| < 1 (counted on 2^20 times).
+    Rig rig;
+    rig.rest.resize(1);
+    rig.parent = {-1};
+    Channel c;
+    c.path = ChannelPath::Translation;
+    c.interpolation = Interpolation::CubicSpline;
+    c.times = {0.0f, 1.0f};
+    c.values = {glm::vec4(0.0f), glm::vec4(0.0f)};
+    c.in_tangents = c.out_tangents = {glm::vec4(8, 0, 0, 0), glm::vec4(8, 0, 0, 0)};
+    rig.channels = {c};
+    const std::vector<glm::mat4> fixed = pose_nodes(rig, 0.0f);
+    std::vector<std::vector<glm::mat4>> poses;
+    MotionTrack track;
+    track.times = motion_sample_times(rig, moving_set(rig, {0}), fixed, 0.0f, 1.0f, poses);
+    for (const std::vector<glm::mat4>& p : poses) track.relative.push_back(p[0]);
+
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    s.spheres.push_back({vec3(0, 0, 0), 1.0f, 0, 0, 0});
+    s.motions.push_back(track);
+    s.camera = camera_at(vec3(0, 1.5f, 1000), 2.0f * std::atan(0.002f));
+    s.camera.shutter_open = 0.0f;
+    s.camera.shutter_close = 1.0f;
+    RenderSettings rs;
+    rs.width = 64; // x in [-4, 4]: 0.125 per pixel
+    rs.height = 32;
+    rs.spp = 256;
+    rs.max_bounces = 0;
+    Image im = render(s, rs);
+    expect_finite(im);
+    const int n = 1 << 20;
+    for (uint32_t x = 0; x < 64; ++x) {
+        const double cx = -4.0 + (x + 0.5) * 0.125;
+        int inside = 0;
+        for (int i = 0; i < n; ++i) {
+            const double t = (i + 0.5) / n;
+            inside += std::abs(cx - 8.0 * (2 * t * t * t - 3 * t * t + t)) < 1.0;
+        }
+        const double covered = double(inside) / n;
+        const double got = 0.5 * (pixel(im, x, 27).x + pixel(im, x, 28).x);
+        EXPECT_NEAR(got, covered, 0.03) << "x = " << cx;
+    }
 }
 
 // ---- Interreflection ------------------------------------------------------------------------

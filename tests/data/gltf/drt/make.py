@@ -346,7 +346,9 @@ def animation():
     b = Builder()
     tri = triangle_mesh(b)
     b.doc["cameras"] = [perspective("start"), perspective("late", {"drt": {"shutterOpen": 1.0,
-                                                                           "shutterClose": 2.0}})]
+                                                                           "shutterClose": 2.0}}),
+                        perspective("quarter", {"drt": {"shutterOpen": 0.25,
+                                                        "shutterClose": 0.25}})]
     mover = b.node(name="mover", extras={"drt": {"sphere": {"radius": 1}}})
     stepper = b.node(name="stepper", translation=[0, 10, 0],
                      extras={"drt": {"sphere": {"radius": 1}}})
@@ -355,6 +357,7 @@ def animation():
                    extras={"drt": {"sphere": {"radius": 1}}})
     cam0 = b.node(name="cam_start", camera=0, translation=[0, 0, 20])
     cam1 = b.node(name="cam_late", camera=1, translation=[0, 0, 20])
+    cam2 = b.node(name="cam_quarter", camera=2, translation=[0, 0, 20])
     lin_t = b.floats([0.0, 2.0], "SCALAR")
     lin_v = b.floats([(0, 0, 0), (2, 4, 0)], "VEC3")
     step_t = b.floats([0.0, 1.0], "SCALAR")
@@ -375,7 +378,7 @@ def animation():
         {"name": "cubic", "samplers": [{"input": step_t, "output": cub_v,
                                         "interpolation": "CUBICSPLINE"}],
          "channels": [{"sampler": 0, "target": {"node": cubic, "path": "translation"}}]}]
-    b.scene([mover, stepper, spinner, cubic, cam0, cam1])
+    b.scene([mover, stepper, spinner, cubic, cam0, cam1, cam2])
     write("animated.gltf", b.finish())
 
 
