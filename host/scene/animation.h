@@ -1,7 +1,7 @@
 // animation.h — a glTF node hierarchy with its rest transforms and animation channels, free of
 // tinygltf, and the functions that pose it at a time t: channel sampling (LINEAR with quaternion
-// slerp, STEP, CUBICSPLINE's Hermite spline) and every node's world matrix. The loader builds a Rig from the file; motion blur
-// poses the same Rig at each ray's time.
+// slerp, STEP, CUBICSPLINE's Hermite spline) and every node's world matrix. The loader builds
+// a Rig from the file; motion blur poses the same Rig at each ray's time.
 #pragma once
 
 #include <cstdint>
@@ -94,9 +94,9 @@ void pose_moving(const Rig& rig, const MovingSet& set, const std::vector<glm::ma
 // Sample times over [open, close] for motion blur: the ends, every key time inside of a channel
 // of the set, each STEP key also just before it (so a jump is kept), and midpoints wherever a
 // target turns by more than MOTION_MAX_STEP_DEGREES between neighbours or strays from their
-// linear interpolation by more than MOTION_MAX_SAGITTA. `poses[k]` receives the
-// targets' world matrices at times[k]. Throws drt::Error, before allocating them, when targets
-// x times would pass limits::kMaxMotionKeys.
+// linear interpolation by more than MOTION_MAX_SAGITTA (a spline's quarter points seed the
+// search). `poses[k]` receives the targets' world matrices at times[k]. Throws drt::Error,
+// before allocating them, when targets x times would pass limits::kMaxMotionKeys.
 std::vector<float> motion_sample_times(const Rig& rig, const MovingSet& set,
                                        const std::vector<glm::mat4>& fixed, float open, float close,
                                        std::vector<std::vector<glm::mat4>>& poses);

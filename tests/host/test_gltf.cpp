@@ -619,7 +619,9 @@ TEST(GltfAnimation, CubicSplineRotationIsNormalised) {
 
 // World-space position of node 0's origin at time t, and as motion blur's piecewise-linear
 // keys give it (the device interpolates the matrices linearly between sample times).
-glm::vec3 true_position(const drt::Rig& rig, float t) { return glm::vec3(drt::pose_nodes(rig, t)[0][3]); }
+glm::vec3 true_position(const drt::Rig& rig, float t) {
+    return glm::vec3(drt::pose_nodes(rig, t)[0][3]);
+}
 
 glm::vec3 keyed_position(const std::vector<float>& times,
                          const std::vector<std::vector<glm::mat4>>& poses, float t) {
