@@ -137,7 +137,10 @@ int run_render(const Options& o) {
                     last_checkpoint = Clock::now();
                 }
                 return false;
-            });
+            },
+            // Checkpoints fall between passes, so no pass runs much longer than their interval.
+            o.checkpoint && *o.checkpoint > 0.0 ? std::min(PASS_TARGET_SECONDS, *o.checkpoint)
+                                                : PASS_TARGET_SECONDS);
     st.seconds_passes = since(t);
     if (shown) std::fprintf(stderr, "\n");
 

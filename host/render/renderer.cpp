@@ -20,11 +20,6 @@ namespace drt {
 // Tile of one dispatch: 256 x 256 pixels = 1024 workgroups of 8 x 8, enough to fill a GPU's
 // or lavapipe's threads, small enough that a dispatch of a few samples stays short.
 constexpr uint32_t TILE = 256;
-// Wall time a pass aims at: short enough for progress reports, interruption and watchdogs,
-// long enough that a pixel gets several samples a pass where it can, so the kernel's lanes
-// have a next sample to start when their path ends (render.comp; about 7 % at 8 bounces on the
-// default scene at 128 x 128 with long passes).
-constexpr double PASS_TARGET_SECONDS = 1.0;
 
 gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
                                const RenderSettings& settings) {
@@ -207,7 +202,7 @@ Renderer::Round Renderer::dispatch_round(uint32_t first_sample, uint32_t samples
 }
 
 void Renderer::render(uint32_t samples, const std::function<void(const Progress&)>& progress,
-                      const std::function<bool()>& stop) {
+                      const std::function<bool()>& stop, double pass_seconds) {
     uint32_t done = 0;
     uint32_t batch = 1;
     auto start = std::chrono::steady_clock::now();
@@ -223,13 +218,17 @@ void Renderer::render(uint32_t samples, const std::function<void(const Progress&
         double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         samples_done_ += k;
         done += k;
-        // Grow or shrink the batch towards the target pass time (at most doubling a step).
+        // Grow or shrink the batch towards the target pass time, by up to 16x a step. A pass
+        // costs more than its samples (on lavapipe at 512 x 512 about 0.03 s: the dispatches and
+        // every pixel's read-modify-write of the film), and the first pass of one sample
+        // overestimates a sample's cost by it, so the jump it suggests is safe; growing by
+        // doubling (1 + 2 + 4 + 1 passes for 8 spp) cost a quarter of a short render's time.
         double per_sample = dt / k;
         uint32_t ideal =
             per_sample > 0.0
-                ? static_cast<uint32_t>(std::clamp(PASS_TARGET_SECONDS / per_sample, 1.0, 4096.0))
+                ? static_cast<uint32_t>(std::clamp(pass_seconds / per_sample, 1.0, 4096.0))
                 : 4096u;
-        batch = std::clamp(ideal, 1u, std::max(1u, 2 * k));
+        batch = std::clamp(ideal, 1u, std::max(1u, 16 * k));
         if (progress)
             progress(
                 {done, samples,

@@ -21,6 +21,12 @@
 
 namespace drt {
 
+// Wall time a pass aims at by default: short enough for progress reports, interruption and
+// watchdogs, long enough that a pixel gets several samples a pass where it can, so the kernel's
+// lanes have a next sample to start when their path ends (render.comp; about 7 % at 8 bounces
+// on the default scene at 128 x 128 with long passes).
+inline constexpr double PASS_TARGET_SECONDS = 1.0;
+
 // What a render is asked for, beyond the scene.
 struct RenderSettings {
     uint32_t width = 512;
@@ -64,9 +70,11 @@ class Renderer {
     void set_globals(const gpu::SceneGlobals& globals);
     // Adds `samples` per pixel, sample indices continuing from samples_done(). Calls
     // `progress` after each submitted pass, then `stop`: true ends the render there, between
-    // passes, every pixel holding samples_done() - first_sample samples.
+    // passes, every pixel holding samples_done() - first_sample samples. Passes aim at
+    // `pass_seconds` of wall time each (after a first pass of one sample that measures).
     void render(uint32_t samples, const std::function<void(const Progress&)>& progress = {},
-                const std::function<bool()>& stop = {});
+                const std::function<bool()>& stop = {},
+                double pass_seconds = PASS_TARGET_SECONDS);
     // The viewer's partial pass, for when one sample of the whole image takes longer than a
     // frame: adds `samples` (indices from first_sample) to the rows [y, y + band_rows) for each
     // y in band_starts, in one submit (adaptive: whole passes, added by the call whose bands

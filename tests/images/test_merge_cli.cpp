@@ -289,7 +289,7 @@ void interrupt_and_resume(const std::string& args, const std::string& name, bool
     EXPECT_EQ(std::memcmp(a.film.data(), b.film.data(), a.film.size() * sizeof(FilmPixel)), 0);
 }
 
-// The renders are several passes long (passes grow towards 1 s, doubling at most), so the
+// The renders are several passes long (with --checkpoint 0.2 passes aim at 0.2 s), so the
 // SIGTERM sent once the first checkpoint appears (at 0.2 s) lands before the last pass has
 // begun, even on a loaded machine: about 2 s of rendering each on the 2-core machine, stock
 // lavapipe or Mesa 25. (At a quarter of these counts the piece, 0.3 s of rendering on Mesa 25

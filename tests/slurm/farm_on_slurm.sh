@@ -147,7 +147,7 @@ say "cluster up (ports $ctld_port, $slurmd_port)"
 
 # The render: 4 pieces of 128 samples, each about a second on lavapipe (3 s unsplit): long
 # enough that piece 2 is still rendering when the script sees its first checkpoint (passes
-# grow by doubling, so the last is about half a piece), on an idle machine as on a loaded one.
+# aim at the 0.2 s checkpoint interval), on an idle machine as on a loaded one.
 scene="$SRC/scenes/default.gltf"
 opts=(--width 96 --height 64 --max-bounces 3 --seed 5)
 spp=512
