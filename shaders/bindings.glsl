@@ -83,8 +83,10 @@ DRT_TABLE(BINDING_TANGENTS, tangent_texels);
 layout(binding = BINDING_PRIM_INDEX, r32ui) uniform readonly restrict uimageBuffer prim_texels;
 layout(binding = BINDING_TEXELS, r32ui) uniform readonly restrict uimageBuffer image_texels;
 layout(binding = BINDING_TEXELS_HIGH, r32ui) uniform readonly restrict uimageBuffer image_texels_high;
-// What the kernels write.
-layout(std430, binding = BINDING_ACCUM) buffer Accum { uvec4 accum[]; }; // film.glsl
+// What the kernels write. The film is a storage texel buffer too (film.glsl): its per-pixel
+// read-modify-write at a per-lane index is then one gather and one scatter for all the lanes
+// on lavapipe, where a storage buffer's is a scalar loop over them.
+layout(binding = BINDING_ACCUM, rgba32ui) uniform restrict uimageBuffer accum_texels;
 layout(std430, binding = BINDING_STATS) buffer Stats { uint stats[]; };
 
 // Texel k of record i of a table whose records are `stride` texels long.

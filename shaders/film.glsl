@@ -65,14 +65,18 @@ void add_sample(inout FilmSum f, vec3 L) {
 
 // Adds `count` samples whose sums are f to pixel `pixel`.
 void accumulate(uint pixel, FilmSum f, uint count) {
-    uint k = ACCUM_UVEC4S_PER_PIXEL * pixel;
-    accum[k] = add_fixed(accum[k], f.r);
-    accum[k + 1u] = add_fixed(accum[k + 1u], f.g);
-    accum[k + 2u] = add_fixed(accum[k + 2u], f.b);
-    accum[k + 3u].x += count;
+    int k = int(ACCUM_UVEC4S_PER_PIXEL * pixel);
+    imageStore(accum_texels, k, add_fixed(imageLoad(accum_texels, k), f.r));
+    imageStore(accum_texels, k + 1, add_fixed(imageLoad(accum_texels, k + 1), f.g));
+    imageStore(accum_texels, k + 2, add_fixed(imageLoad(accum_texels, k + 2), f.b));
+    uvec4 n = imageLoad(accum_texels, k + 3);
+    n.x += count;
+    imageStore(accum_texels, k + 3, n);
 }
 
 // The samples this pixel holds so far.
-uint samples_in(uint pixel) { return accum[ACCUM_UVEC4S_PER_PIXEL * pixel + 3u].x; }
+uint samples_in(uint pixel) {
+    return imageLoad(accum_texels, int(ACCUM_UVEC4S_PER_PIXEL * pixel + 3u)).x;
+}
 
 #endif

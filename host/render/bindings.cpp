@@ -2,8 +2,9 @@
 // data are storage texel buffers read with imageLoad: 16-byte texels, and one uint a texel for
 // the primitive index. lavapipe gathers an image load for all lanes at once, inline, where a
 // storage-buffer load at a per-lane index is a scalar loop over the lanes and a texelFetch is
-// a call of a sampling function that spills every live register (README "Speed"); the
-// accumulation and the counters are storage buffers.
+// a call of a sampling function that spills every live register (README "Speed"). The film
+// is a storage texel buffer as well, read and written with imageLoad and imageStore (a pass at
+// one sample 0.88x time at 512 x 512); the counters are a storage buffer.
 #include "render/bindings.h"
 
 #include <cstdio>
@@ -19,7 +20,7 @@ std::vector<VkDescriptorType> render_bindings() {
                        gpu::BINDING_MOTION_KEYS, gpu::BINDING_TEXTURES, gpu::BINDING_TEXELS,
                        gpu::BINDING_TEXELS_HIGH, gpu::BINDING_MATERIAL_TEXTURES, gpu::BINDING_UVS,
                        gpu::BINDING_COLORS, gpu::BINDING_TANGENTS, gpu::BINDING_ENV_TEXELS,
-                       gpu::BINDING_ENV_CDF})
+                       gpu::BINDING_ENV_CDF, gpu::BINDING_ACCUM})
         b[t] = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
     return b;
 }
@@ -95,8 +96,11 @@ std::vector<vk::Buffer> upload_scene(vk::Context& ctx, const FlatScene& flat,
     b[gpu::BINDING_COLORS] = texels(ctx, flat.colors, "vertex colours");
     b[gpu::BINDING_TANGENTS] = texels(ctx, flat.tangents, "tangents");
     uint64_t pixels = film_pixels > 0 ? film_pixels : uint64_t(globals.width) * globals.height;
-    b[gpu::BINDING_ACCUM] = vk::Buffer(ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
-                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "accumulation");
+    // A texel buffer for the render kernels, a storage buffer for the viewer's display.comp.
+    b[gpu::BINDING_ACCUM] = vk::Buffer(
+        ctx, pixels * gpu::ACCUM_UVEC4S_PER_PIXEL * 16,
+        VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+        "accumulation");
     b[gpu::BINDING_STATS] = vk::Buffer(ctx, gpu::STAT_COUNT * sizeof(uint32_t),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "statistics");
     // Bindings no kernel declares yet (layout.h: 13-15 are the environment map's) still need
