@@ -3,7 +3,8 @@
 // does not use through specialisation constants (render/features.h); Mesa 22.3's lavapipe
 // still turns the whole module into NIR first, which for the render kernel was about 0.6 s of
 // every process whatever the scene. Frozen for the Cornell box it is 40 % smaller and its
-// pipeline takes 0.1-0.2 s, with the same image bit for bit (README "Speed").
+// pipeline takes 0.16-0.26 s instead of 0.55-0.87, with the same image bit for bit (README
+// "Speed").
 #pragma once
 
 #include <cstdint>

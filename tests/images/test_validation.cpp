@@ -90,12 +90,6 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 
-} // namespace
-} // namespace drt::test
-
-namespace drt::test {
-namespace {
-
 // Pipelines freeze their specialisation constants into the SPIR-V (host/vk/specialize.h);
 // the image must be the one Vulkan's own specialisation gives, bit for bit, for the render
 // kernel with each sampler and for the adaptive sampler's kernels. The default scene has every
