@@ -44,7 +44,7 @@ vec3 point_color(uvec2 p) {
 void trace(uvec2 p) {
     uvec2 g = uvec2(p.x, p.y + fine() * params.band_row0);
     vec2 film = vec2(params.origin_x, params.origin_y) + vec2(g) / float(fine());
-    Sampler s = make_sampler(g.x, g.y, globals.seed ^ (params.pass * 0x9e3779b9u), 1u, 1u, 1u);
+    Sampler s = make_sampler(g.x, g.y, globals.seed ^ (params.pass * 0x9e3779b9u));
     s.dim = 1u; // dimension 0, the pixel position, is the lattice point itself
     uint rays = 0u;
     vec3 L = radiance(camera_sample(film, s), s, rays);

@@ -12,6 +12,8 @@ layout(constant_id = SPEC_FEATURES) const uint FEATURES = 0u;
 layout(constant_id = SPEC_SAMPLER) const uint SAMPLER = 2u;
 layout(constant_id = SPEC_LIGHT_SAMPLES) const uint LIGHT_SAMPLES = 1u;
 layout(constant_id = SPEC_LOOP_LIMITED) const bool LOOP_LIMITED = false; // lavapipe
+layout(constant_id = SPEC_STRATA_X) const uint STRATA_X = 1u; // sampling.glsl
+layout(constant_id = SPEC_STRATA_Y) const uint STRATA_Y = 1u;
 
 const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
 const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;

@@ -109,7 +109,9 @@ DRT_CONST uint SPEC_SAMPLER = 1;
 DRT_CONST uint SPEC_LIGHT_SAMPLES = 2; // area-light samples per diffuse hit; 0: BSDF sampling only
 DRT_CONST uint SPEC_LOOP_LIMITED = 3; // 1 where loops stop after a fixed count (lavapipe)
 DRT_CONST uint SPEC_MOTION_POSES = 4;  // tracks whose poses a path holds (motion.glsl)
-DRT_CONST uint SPEC_RENDER_COUNT = 5;  // the constants both render kernels take
+DRT_CONST uint SPEC_STRATA_X = 5;      // the sampler's epoch: STRATA_X x STRATA_Y = spp
+DRT_CONST uint SPEC_STRATA_Y = 6;      //   (host/render/sampler.h, strata_grid)
+DRT_CONST uint SPEC_RENDER_COUNT = 7;  // the constants both render kernels take
 DRT_CONST uint MOTION_POSES_MAX = 4;   // more tracks than this: searched per access
 DRT_CONST uint SPEC_ADAPTIVE_KERNEL = SPEC_RENDER_COUNT; // adaptive.comp: its ADAPTIVE_* mode
 
@@ -329,9 +331,6 @@ struct SceneGlobals {
     uint num_lights;
     uint num_punctual;
     uint max_bounces;
-    uint strata;        // samples per stratification epoch (the requested spp)
-    uint strata_x;      // strata = strata_x * strata_y
-    uint strata_y;
     uint seed;
     uint camera_motion; // MotionTrack of the camera's node, NONE when it does not move
     uint loop_probe;    // LOOP_PROBE_ITERATIONS
@@ -340,6 +339,9 @@ struct SceneGlobals {
     float env_cos;      // the map's rotation about +Y (--env-rotate): world = R_y local
     float env_sin;
     uint texel_split;   // with FEATURE_SPLIT_TEXELS, the texels in BINDING_TEXELS (the rest: _HIGH)
+    uint pad0;          // to a whole vec4
+    uint pad1;
+    uint pad2;
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -515,8 +517,8 @@ DRT_AT(MotionKey, time, 48);
 DRT_AT(MotionTrack, first, 0); DRT_AT(MotionTrack, count, 4);
 DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
-DRT_AT(SceneGlobals, strata, 132); DRT_AT(SceneGlobals, loop_probe, 152);
-DRT_AT(SceneGlobals, env_width, 156); DRT_AT(SceneGlobals, env_cos, 164);
+DRT_AT(SceneGlobals, seed, 132); DRT_AT(SceneGlobals, loop_probe, 140);
+DRT_AT(SceneGlobals, env_width, 144); DRT_AT(SceneGlobals, env_cos, 152);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
 DRT_AT(DispatchParams, count_base, 20); DRT_AT(DispatchParams, film_width, 32);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);

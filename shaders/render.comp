@@ -53,8 +53,7 @@ void main() {
     uint path_rays = 0u;
     if (index < last) do {
         if (!path.alive) {
-            s = make_sampler(pixel, index, globals.seed, globals.strata, globals.strata_x,
-                             globals.strata_y);
+            s = make_sampler(pixel, index, globals.seed);
             path = begin_path(camera_sample(vec2(px) + next_pixel_2d(s), s));
             path_rays = 0u;
         }

@@ -4,16 +4,16 @@
 //  - random:   independent uniform numbers (Shirley 10.11.1, "random sampling");
 //  - regular:  pixel positions on the n x n grid ((p + 0.5)/n, (q + 0.5)/n); other dimensions
 //              stratified as for jittered, so only the pixel pattern differs;
-//  - jittered: every 2D dimension pair is stratified into strata_x x strata_y cells, one
+//  - jittered: every 2D dimension pair is stratified into STRATA_X x STRATA_Y cells, one
 //              point per cell (Shirley 10.11.1), placed correlated multi-jittered (Kensler
 //              2013) so each dimension alone is stratified too. The cell of sample s is a per-pixel,
 //              per-dimension random permutation of s (Kensler, "Correlated Multi-Jittered
 //              Sampling", 2013), so frames that add a few samples at a time still visit each
-//              cell once per `strata` samples, and the light / lens / time cells are shuffled
+//              cell once per STRATA samples, and the light / lens / time cells are shuffled
 //              relative to the pixel cells (the course notes' warning about correlation).
 //  - sobol:    Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley, "Practical
 //              Hash-based Owen Scrambling", JCGT 2020), its index permuted per pixel and pair
-//              within each epoch of `strata` samples (as pbrt-v4's PaddedSobolSampler does).
+//              within each epoch of STRATA samples (as pbrt-v4's PaddedSobolSampler does).
 // Warps and geometric samplers (disk, ball, hemisphere, triangle, cone) follow at the end.
 #ifndef DRT_SAMPLING_GLSL
 #define DRT_SAMPLING_GLSL
@@ -28,43 +28,53 @@
 // The largest float below 1: every sampler returns numbers in [0, ONE_MINUS_EPSILON].
 const float ONE_MINUS_EPSILON = 0.99999994;
 
-// SAMPLER (bindings.glsl) is a specialization constant, one of SAMPLER_*.
+// SAMPLER, STRATA_X and STRATA_Y (bindings.glsl) are specialization constants: the kernel is
+// built for one sampler and one epoch of STRATA = STRATA_X * STRATA_Y samples (the render's
+// spp). So every division and remainder by the strata below is by a constant, which LLVM turns
+// into shifts (a power of two) or a multiply and shift, where x86 has no vector integer
+// division for one known only at run time; and permute()'s cycle walk is no loop for a
+// power-of-two epoch. Against the same divisions read from the globals: 0.65x the time of
+// tools/race's furnace with jittered, the same samples (README "Speed").
+const uint STRATA = STRATA_X * STRATA_Y;
+
 struct Sampler {
-    uint pixel;    // linear pixel index
-    uint index;    // sample index s within the pixel
-    uint dim;      // next dimension (each 1D or 2D request consumes one)
+    uint pixel; // linear pixel index
+    uint index; // sample index s within the pixel
+    uint dim;   // next dimension (each 1D or 2D request consumes one)
     uint seed;
-    uint strata;   // samples per stratification epoch = strata_x * strata_y
-    uint strata_x;
-    uint strata_y;
 };
 
-Sampler make_sampler(uint pixel, uint index, uint seed, uint strata, uint strata_x, uint strata_y) {
-    return Sampler(pixel, index, 0u, seed, strata, strata_x, strata_y);
+Sampler make_sampler(uint pixel, uint index, uint seed) {
+    return Sampler(pixel, index, 0u, seed);
 }
 
-// a / b, and its remainder in r, for a < 2^21 and 0 < b (sample indices and strata, at most
-// MAX_SPP = 2^20, host/app/options.h). x86 has no vector integer division, so on lavapipe an
-// integer `/` or `%` is a scalar divide per lane; a float one is one vector instruction. The
-// operands are exact in a float, and the quotient is within one of the true one even at
-// Vulkan's 2.5 ULP division (q < 2^21: 2.5 ULP < 1); the remainder's sign says which.
-uint div_small(uint a, uint b, out uint r) {
-    uint q = uint(float(a) / float(b));
-    int rem = int(a) - int(q * b);
-    if (rem < 0) {
-        q -= 1u;
-        rem += int(b);
-    } else if (rem >= int(b)) {
-        q += 1u;
-        rem -= int(b);
-    }
-    r = uint(rem);
-    return q;
+// One round of Kensler's hash (2013, listing 3) on the bits of mask w: a bijection of [0, w].
+uint permute_round(uint i, uint w, uint p) {
+    i ^= p;
+    i *= 0xe170893du;
+    i ^= p >> 16u;
+    i ^= (i & w) >> 4u;
+    i ^= p >> 8u;
+    i *= 0x0929eb3fu;
+    i ^= p >> 23u;
+    i ^= (i & w) >> 1u;
+    i *= 1u | p >> 27u;
+    i *= 0x6935fa69u;
+    i ^= (i & w) >> 11u;
+    i *= 0x74dcb303u;
+    i ^= (i & w) >> 2u;
+    i *= 0x9e501cc3u;
+    i ^= (i & w) >> 2u;
+    i *= 0xc860a3dfu;
+    i &= w;
+    i ^= i >> 5u;
+    return i;
 }
 
 // Kensler 2013, listing 3: a hashed bijection of [0, l) selected by p, l <= 2^20. Cycle-walks
-// inside the next power of two, so it terminates. The final rotation adds 20 bits of p where
-// Kensler adds all 32, so that the sum stays within div_small's range.
+// inside the next power of two, so it terminates; l is one of the strata, a constant, so for a
+// power of two the walk, one round, is no loop at all. The final rotation adds 20 bits of p
+// where Kensler adds all 32 (the bits the sampler has given since it did so).
 uint permute(uint i, uint l, uint p) {
     if (l <= 1u) return 0u;
     uint w = l - 1u;
@@ -73,57 +83,40 @@ uint permute(uint i, uint l, uint p) {
     w |= w >> 4u;
     w |= w >> 8u;
     w |= w >> 16u;
-    do {
-        i ^= p;
-        i *= 0xe170893du;
-        i ^= p >> 16u;
-        i ^= (i & w) >> 4u;
-        i ^= p >> 8u;
-        i *= 0x0929eb3fu;
-        i ^= p >> 23u;
-        i ^= (i & w) >> 1u;
-        i *= 1u | p >> 27u;
-        i *= 0x6935fa69u;
-        i ^= (i & w) >> 11u;
-        i *= 0x74dcb303u;
-        i ^= (i & w) >> 2u;
-        i *= 0x9e501cc3u;
-        i ^= (i & w) >> 2u;
-        i *= 0xc860a3dfu;
-        i &= w;
-        i ^= i >> 5u;
-    } while (i >= l);
-    uint r;
-    div_small(i + (p >> 12u), l, r);
-    return r;
+    if ((l & w) == 0u) {
+        i = permute_round(i, w, p);
+    } else {
+        do {
+            i = permute_round(i, w, p);
+        } while (i >= l);
+    }
+    return (i + (p >> 12u)) % l;
 }
 
 vec2 random_2d(Sampler s) { return uint_to_unit(pcg4d(uvec4(s.pixel, s.index, s.dim, s.seed)).xy); }
 
 // The jittered cell of sample s in dimension pair `dim`: samples are grouped in epochs of
-// `strata`; within an epoch the cells are visited in a permuted order. `keys` are the epoch's
+// STRATA; within an epoch the cells are visited in a permuted order. `keys` are the epoch's
 // hashes in this dimension pair: x picks that order, y and z jittered_2d's sub-cell orders (one
 // hash for the three: pcg4d's four outputs are independent, Jarzynski & Olano 2020).
 uint stratum(Sampler s, out uvec4 keys) {
-    uint within;
-    uint epoch = div_small(s.index, s.strata, within);
+    uint epoch = s.index / STRATA;
     keys = pcg4d(uvec4(s.pixel, s.dim, s.seed, epoch ^ 0x5bd1e995u));
-    return permute(within, s.strata, keys.x);
+    return permute(s.index % STRATA, STRATA, keys.x);
 }
 
 // Correlated multi-jittered (Kensler 2013, listing 4): the epoch's samples take the
-// strata_x x strata_y cells in a permuted order (stratum), and within its cell a sample sits in
+// STRATA_X x STRATA_Y cells in a permuted order (stratum), and within its cell a sample sits in
 // the sub-column that a permutation of its row gives and the sub-row that a permutation of its
 // column gives. So the samples are stratified in 2D and also in each dimension alone, into
-// `strata` intervals ("n-rooks"), where plain jittered samples share a column's 1/strata_x of x:
+// STRATA intervals ("n-rooks"), where plain jittered samples share a column's 1/STRATA_X of x:
 // what a soft shadow's edge, which varies along one direction, needs (tools/race, penumbra).
 vec2 jittered_2d(Sampler s) {
     uvec4 keys;
     uint cell = stratum(s, keys);
-    uint m = s.strata_x;
-    uint n = s.strata_y;
-    uvec2 c;
-    c.y = div_small(cell, m, c.x);
+    uint m = STRATA_X;
+    uint n = STRATA_Y;
+    uvec2 c = uvec2(cell % m, cell / m);
     uint sx = permute(c.x, m, keys.y);
     uint sy = permute(c.y, n, keys.z);
     vec2 j = random_2d(s);
@@ -131,18 +124,16 @@ vec2 jittered_2d(Sampler s) {
                 (float(c.y) + (float(sx) + j.y) / float(m)) / float(n));
 }
 
-// 1D stratified: `strata` intervals, one sample in each per epoch.
+// 1D stratified: STRATA intervals, one sample in each per epoch.
 float jittered_1d(Sampler s) {
     uvec4 keys;
-    return (float(stratum(s, keys)) + random_2d(s).x) / float(s.strata);
+    return (float(stratum(s, keys)) + random_2d(s).x) / float(STRATA);
 }
 
 vec2 regular_2d(Sampler s) {
-    uint cell; // the grid in order: the same points every epoch
-    div_small(s.index, s.strata, cell);
-    uvec2 c;
-    c.y = div_small(cell, s.strata_x, c.x);
-    return (vec2(c) + 0.5) / vec2(s.strata_x, s.strata_y);
+    uint cell = s.index % STRATA; // the grid in order: the same points every epoch
+    uvec2 c = uvec2(cell % STRATA_X, cell / STRATA_X);
+    return (vec2(c) + 0.5) / vec2(STRATA_X, STRATA_Y);
 }
 
 // ---- Owen-scrambled Sobol (Burley 2020) ----------------------------------------------------
@@ -194,9 +185,8 @@ uint nested_uniform_scramble(uint x, uint seed) {
 // SobolTiesNoSamplesAcrossDimensionPairs).
 vec2 sobol_2d(Sampler s) {
     uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
-    uint within;
-    uint epoch = div_small(s.index, s.strata, within);
-    uint shuffled = epoch * s.strata + permute(within, s.strata, key);
+    uint epoch = s.index / STRATA;
+    uint shuffled = epoch * STRATA + permute(s.index % STRATA, STRATA, key);
     uint x = bitfieldReverse(shuffled); // dimension 0 is the van der Corput sequence
     uint y = sobol_dim1(shuffled);
     x = nested_uniform_scramble(x, hash4(key, 1u, 0u, 0u));
@@ -228,7 +218,7 @@ vec2 next_pixel_2d(inout Sampler s) {
     return next_2d(s);
 }
 
-// The next 1D sample (time, lobe choice, roulette): stratified in `strata` intervals for
+// The next 1D sample (time, lobe choice, roulette): stratified in STRATA intervals for
 // jittered and regular, the first Sobol dimension for sobol.
 float next_1d(inout Sampler s) {
     float u;

@@ -7,6 +7,9 @@
 // one sample 0.88x time at 512 x 512); the counters are a storage buffer.
 #include "render/bindings.h"
 
+#include "render/sampler.h"
+
+#include <algorithm>
 #include <cstdio>
 
 namespace drt {
@@ -41,13 +44,14 @@ bool has_loop_limit(const vk::Context& ctx) {
 
 std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
                                             uint32_t sampler, uint32_t light_samples,
-                                            size_t tracks) {
+                                            size_t tracks, uint32_t spp) {
     std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
     spec[gpu::SPEC_MOTION_POSES] = tracks <= gpu::MOTION_POSES_MAX ? uint32_t(tracks) : 0u;
     spec[gpu::SPEC_FEATURES] = features;
     spec[gpu::SPEC_SAMPLER] = sampler;
     spec[gpu::SPEC_LIGHT_SAMPLES] = light_samples;
     spec[gpu::SPEC_LOOP_LIMITED] = has_loop_limit(ctx);
+    strata_grid(std::max(1u, spp), spec[gpu::SPEC_STRATA_X], spec[gpu::SPEC_STRATA_Y]);
     return spec;
 }
 

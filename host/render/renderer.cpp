@@ -7,7 +7,6 @@
 #include "render/camera.h"
 #include "render/features.h"
 #include "render/film.h"
-#include "render/sampler.h"
 #include "render_spv.h"
 
 #include <algorithm>
@@ -34,8 +33,6 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.num_lights = static_cast<uint32_t>(flat.lights.size());
     g.num_punctual = static_cast<uint32_t>(flat.punctual.size());
     g.max_bounces = settings.max_bounces;
-    g.strata = std::max(1u, settings.spp);
-    strata_grid(g.strata, g.strata_x, g.strata_y);
     g.seed = settings.seed;
     g.loop_probe = gpu::LOOP_PROBE_ITERATIONS;
     g.env_width = flat.env_width;
@@ -72,7 +69,8 @@ Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlob
                      : region_),
       buffers_(upload_scene(ctx, flat, globals, film_rect_.pixels())), timer_(ctx) {
     std::vector<uint32_t> spec = render_specialization(ctx, features_, settings.sampler,
-                                                       settings.light_samples, flat.tracks.size());
+                                                       settings.light_samples, flat.tracks.size(),
+                                                       settings.spp);
     if (settings.sampler == gpu::SAMPLER_ADAPTIVE) {
         adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, spec, globals.width,
                                                       globals.height, settings.adaptive);

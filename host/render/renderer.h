@@ -108,6 +108,7 @@ class Renderer {
     uint64_t cut_samples() const { return cut_samples_; }
     uint32_t features() const { return features_; }
     uint32_t sampler() const { return sampler_; }
+    uint32_t spp() const { return spp_; } // the sampler's epoch, a constant of the kernel
     const gpu::SceneGlobals& globals() const { return globals_; }
     vk::Buffer& buffer(uint32_t binding) { return buffers_.at(binding); }
 

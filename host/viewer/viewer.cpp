@@ -358,9 +358,10 @@ void Viewer::apply_changes() {
     if (!rebuild_ && !restart_) return;
     const RenderSettings now = settings(e.width, e.height);
     const gpu::SceneGlobals globals = make_globals(scene_, flat_, now);
-    if (!rebuild_) { // so do a new sampler (a specialization constant) and new features
+    if (!rebuild_) { // so do a new sampler or epoch (specialization constants), new features
         const Renderer& r = accumulation_.renderer();
-        rebuild_ = r.features() != scene_features(flat_, globals) || r.sampler() != now.sampler;
+        rebuild_ = r.features() != scene_features(flat_, globals) ||
+                   r.sampler() != now.sampler || r.spp() != now.spp;
     }
     if (rebuild_) {
         // The old renderer is released first, so the two never hold memory together.

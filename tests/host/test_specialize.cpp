@@ -49,13 +49,15 @@ std::vector<uint32_t> render_values(uint32_t features, uint32_t sampler, bool lo
     v[gpu::SPEC_LIGHT_SAMPLES] = 1;
     v[gpu::SPEC_LOOP_LIMITED] = loop_limited;
     v[gpu::SPEC_MOTION_POSES] = 0;
+    v[gpu::SPEC_STRATA_X] = 4; // 16 spp
+    v[gpu::SPEC_STRATA_Y] = 4;
     return v;
 }
 
 TEST(Specialize, FrozenKernelsAreValidAndKeepNoConstant) {
     const std::vector<uint32_t> original(kRender.begin(), kRender.end());
     ASSERT_TRUE(valid(original));
-    ASSERT_EQ(count_ops(original, 71, 1), 5); // the render kernel's five constants
+    ASSERT_EQ(count_ops(original, 71, 1), 7); // the render kernel's seven constants
     // The Cornell box's bits (area lights, spheres, metal, a listed sphere), none, every one,
     // and random sets, with each sampler and loop mode.
     std::vector<uint32_t> sets = {
@@ -102,6 +104,9 @@ TEST(Specialize, TheValuesGivenAreTheOnesFrozen) {
     EXPECT_NE(base, vk::freeze_specialization(
                         kRender, render_values(f | gpu::FEATURE_METAL, gpu::SAMPLER_JITTERED,
                                                false)));
+    std::vector<uint32_t> strata = render_values(f, gpu::SAMPLER_JITTERED, false);
+    strata[gpu::SPEC_STRATA_Y] = 8; // 32 spp
+    EXPECT_NE(base, vk::freeze_specialization(kRender, strata));
     // What a scene leaves out is gone from the module: a diffuse room's kernel is far smaller
     // than the one with every feature (measured 119 KB against 198 KB unfrozen for the
     // Cornell box's bits).

@@ -15,7 +15,7 @@ void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     EnvCase c = cases[i];
-    Sampler s = make_sampler(c.pixel, c.index, globals.seed, 1u, 1u, 1u);
+    Sampler s = make_sampler(c.pixel, c.index, globals.seed);
     LightSample ls = sample_environment(c.n, s);
     results[i].dir = ls.dir;
     results[i].pdf = ls.pdf;

@@ -21,7 +21,6 @@ std::vector<uint8_t> run_kernel(const KernelRun& run) {
     g.num_spheres = static_cast<uint32_t>(scene.spheres.size());
     g.num_lights = static_cast<uint32_t>(scene.lights.size());
     g.num_punctual = static_cast<uint32_t>(scene.punctual.size());
-    if (g.strata == 0) g.strata = g.strata_x = g.strata_y = 1;
     g.loop_probe = gpu::LOOP_PROBE_ITERATIONS;
 
     std::vector<vk::Buffer> buffers = upload_scene(ctx, scene, g);

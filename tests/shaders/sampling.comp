@@ -15,19 +15,13 @@ void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     SampleCase c = cases[i];
-    Sampler s = make_sampler(c.pixel, c.index, globals.seed, globals.strata, globals.strata_x,
-                             globals.strata_y);
+    Sampler s = make_sampler(c.pixel, c.index, globals.seed);
     s.dim = c.dim;
     vec2 v;
     if (c.kind == 0u) v = next_pixel_2d(s);
     else if (c.kind == 1u) v = next_2d(s);
     else if (c.kind == 2u) v = vec2(next_1d(s), 0.0);
     else if (c.kind == 3u) v = random_2d(s);
-    else if (c.kind == 4u) v = vec2(uintBitsToFloat(sobol_dim1(c.index)), 0.0); // the raw bits
-    else {
-        uint r;
-        uint q = div_small(c.index, c.dim, r); // index / dim and index % dim, as raw bits
-        v = uintBitsToFloat(uvec2(q, r));
-    }
+    else v = vec2(uintBitsToFloat(sobol_dim1(c.index)), 0.0); // the raw bits
     results[i].value = vec4(v, 0.0, 0.0);
 }

@@ -23,12 +23,13 @@ struct Samples {
 std::vector<glm::vec2> sample(uint32_t sampler, uint32_t spp, const std::vector<gpu::SampleCase>& cases,
                               uint32_t seed = 0) {
     gpu::SceneGlobals g{};
-    g.strata = spp;
-    strata_grid(spp, g.strata_x, g.strata_y);
     g.seed = seed;
+    std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
+    spec[gpu::SPEC_SAMPLER] = sampler;
+    strata_grid(spp, spec[gpu::SPEC_STRATA_X], spec[gpu::SPEC_STRATA_Y]);
     FlatScene empty = flatten(Scene{});
     auto res = run_cases<gpu::SampleResult>(DRT_SPIRV(sampling_spv), cases, cases.size(), &empty, g,
-                                            {0u, sampler});
+                                            spec);
     std::vector<glm::vec2> out;
     for (auto& r : res) out.push_back(glm::vec2(r.value));
     return out;
@@ -224,37 +225,6 @@ TEST(ShaderSampling, SobolSecondDimensionMatchesTheRecurrence) {
         uint32_t got;
         std::memcpy(&got, &v[k].x, sizeof got);
         ASSERT_EQ(got, reference(cases[k].index)) << "index " << cases[k].index;
-    }
-}
-
-TEST(ShaderSampling, SmallDivisionIsExact) {
-    // div_small divides in float (one vector instruction on lavapipe) and corrects the
-    // quotient by the remainder's sign; it must equal integer division on its whole range,
-    // a < 2^21: every a for the divisors that strata take most (1..64, powers of two), then
-    // scattered pairs with the quotient next to an integer (a = q b - 1, q b, q b + 1) where
-    // a float quotient rounds across it. (lavapipe divides correctly rounded, where on this
-    // range the float quotient is already exact; the corrections are for a GPU's 2.5 ULP.)
-    std::vector<gpu::SampleCase> cases;
-    auto add = [&](uint32_t a, uint32_t b) {
-        if (a < (1u << 21) && b > 0) cases.push_back({0, a, b, 5});
-    };
-    for (uint32_t b = 1; b <= 64; ++b)
-        for (uint32_t a = 0; a < 4096; ++a) add(a, b);
-    for (uint32_t b = 1; b <= (1u << 20); b *= 2) add((1u << 21) - 1, b);
-    for (uint32_t i = 0, h = 99; i < (1u << 17); ++i) {
-        h = h * 747796405u + 2891336453u;
-        uint32_t b = 1 + (h >> 12) % (1u << 20);
-        uint32_t q = (h & 0xfff) % ((1u << 21) / b + 1);
-        for (int d : {-1, 0, 1}) add(uint32_t(int64_t(q) * b + d), b);
-    }
-    auto v = sample(gpu::SAMPLER_JITTERED, 1, cases);
-    for (size_t k = 0; k < cases.size(); ++k) {
-        uint32_t q, r;
-        std::memcpy(&q, &v[k].x, sizeof q);
-        std::memcpy(&r, &v[k].y, sizeof r);
-        uint32_t a = cases[k].index, b = cases[k].dim;
-        ASSERT_EQ(q, a / b) << a << " / " << b;
-        ASSERT_EQ(r, a % b) << a << " % " << b;
     }
 }
 
