@@ -142,21 +142,24 @@ vec2 regular_2d(Sampler s) {
 // matrix is the Pascal matrix mod 2 (v_k = 2^(31-k) combined by m_k = 2 m_{k-1} xor m_{k-1}).
 // By Lucas' theorem C(k, m) is odd exactly when m's bits are a subset of k's, so output bit
 // 31 - m is the xor of the index bits k that contain m: a superset sum over the five bit
-// positions, one shift-and-mask step each, then the reversal to 31 - m. The same bits as the
-// loop over the index's set bits (Joe & Kuo's construction), without its 32 masked iterations
-// on lavapipe (tests/shaders/test_sampling.cpp, SobolSecondDimensionMatchesTheRecurrence).
-uint sobol_dim1(uint index) {
+// positions, one shift-and-mask step each. Returned before the reversal to 31 - m, in the
+// index's digit order, which is the order the scramble below works in. The same bits, reversed,
+// as the loop over the index's set bits (Joe & Kuo's construction), without its 32 masked
+// iterations on lavapipe (tests/shaders/test_sampling.cpp,
+// SobolSecondDimensionMatchesTheRecurrence).
+uint sobol_dim1_digits(uint index) {
     uint x = index;
     x ^= (x >> 1u) & 0x55555555u;
     x ^= (x >> 2u) & 0x33333333u;
     x ^= (x >> 4u) & 0x0f0f0f0fu;
     x ^= (x >> 8u) & 0x00ff00ffu;
     x ^= (x >> 16u) & 0x0000ffffu;
-    return bitfieldReverse(x);
+    return x;
 }
 
-// Laine-Karras style hash that mixes only towards higher bits; on bit-reversed values it is an
-// Owen scramble (Burley 2020, section 3, improved constants from his listing).
+// Laine-Karras style hash that mixes only towards higher bits: on a point's digits in reversed
+// order, most significant last, it is an Owen scramble, a nested uniform scramble (Burley 2020,
+// section 3, improved constants from his listing).
 uint laine_karras_permutation(uint x, uint seed) {
     x += seed;
     x ^= x * 0x6c50b47cu;
@@ -164,12 +167,6 @@ uint laine_karras_permutation(uint x, uint seed) {
     x ^= x * 0xc7afe638u;
     x ^= x * 0x8d22f6e6u;
     return x;
-}
-
-uint nested_uniform_scramble(uint x, uint seed) {
-    x = bitfieldReverse(x);
-    x = laine_karras_permutation(x, seed);
-    return bitfieldReverse(x);
 }
 
 // Each dimension pair draws its own Sobol points; which point a sample takes is a hashed
@@ -187,11 +184,12 @@ vec2 sobol_2d(Sampler s) {
     uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
     uint epoch = s.index / STRATA;
     uint shuffled = epoch * STRATA + permute(s.index % STRATA, STRATA, key);
-    uint x = bitfieldReverse(shuffled); // dimension 0 is the van der Corput sequence
-    uint y = sobol_dim1(shuffled);
-    x = nested_uniform_scramble(x, hash4(key, 1u, 0u, 0u));
-    y = nested_uniform_scramble(y, hash4(key, 2u, 0u, 0u));
-    return uint_to_unit(uvec2(x, y));
+    // The points' digits in the index's order, scrambled, then reversed into fractions.
+    // Dimension 0 is the van der Corput sequence, whose digits are the index's own.
+    uvec2 digits = uvec2(shuffled, sobol_dim1_digits(shuffled));
+    digits.x = laine_karras_permutation(digits.x, hash4(key, 1u, 0u, 0u));
+    digits.y = laine_karras_permutation(digits.y, hash4(key, 2u, 0u, 0u));
+    return uint_to_unit(bitfieldReverse(digits));
 }
 
 // The next 2D sample of a dimension that is stratified with the pixel sampler.

@@ -22,6 +22,6 @@ void main() {
     else if (c.kind == 1u) v = next_2d(s);
     else if (c.kind == 2u) v = vec2(next_1d(s), 0.0);
     else if (c.kind == 3u) v = random_2d(s);
-    else v = vec2(uintBitsToFloat(sobol_dim1(c.index)), 0.0); // the raw bits
+    else v = vec2(uintBitsToFloat(bitfieldReverse(sobol_dim1_digits(c.index))), 0.0); // raw bits
     results[i].value = vec4(v, 0.0, 0.0);
 }

@@ -64,7 +64,7 @@ struct SampleCase {
     uint pixel;
     uint index;
     uint dim;
-    uint kind; // 0: next_pixel_2d, 1: next_2d, 2: next_1d, 3: raw random_2d, 4: sobol_dim1 bits
+    uint kind; // 0: next_pixel_2d, 1: next_2d, 2: next_1d, 3: raw random_2d, 4: sobol_dim1_digits, reversed
 };
 struct SampleResult {
     vec4 value; // xy: the sample; zw unused

@@ -204,8 +204,8 @@ TEST(ShaderSampling, SobolTiesNoSamplesAcrossDimensionPairs) {
 }
 
 TEST(ShaderSampling, SobolSecondDimensionMatchesTheRecurrence) {
-    // sobol_dim1 computes the Pascal-matrix product in closed form; the reference here is the
-    // textbook construction (Joe & Kuo; pbrt-v4's SobolSample): xor the direction number
+    // sobol_dim1_digits computes the Pascal-matrix product in closed form; the reference here is
+    // the textbook construction (Joe & Kuo; pbrt-v4's SobolSample): xor the direction number
     // v_k of every set bit k of the index, v_0 = 2^31, v_k = v_{k-1} xor (v_{k-1} >> 1).
     // Every index below 2^16, then 2^16 scattered 32-bit ones (the scrambled indices are).
     auto reference = [](uint32_t i) {
