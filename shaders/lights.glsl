@@ -20,15 +20,17 @@ struct LightSample {
     uint prim;      // the emitting primitive (BVH primitive id), NONE for punctual lights
 };
 
-// Index of the light whose cdf interval holds u (binary search over AreaLight.cdf).
+// Index of the light whose cdf interval holds u (binary search over AreaLight.cdf), tested at
+// the bottom (bindings.glsl, "Loops on lavapipe"): a top-tested search runs its body, a texel
+// fetch, once more, masked, after every lane has found its light.
 uint pick_light(float u) {
     uint lo = 0u;
     uint hi = globals.num_lights - 1u;
-    while (lo < hi) {
+    if (lo < hi) do {
         uint mid = (lo + hi) / 2u;
         if (u < light_at(mid).cdf) hi = mid;
         else lo = mid + 1u;
-    }
+    } while (lo < hi);
     return lo;
 }
 

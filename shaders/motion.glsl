@@ -38,11 +38,13 @@ Affine motion_at(uint track, float time) {
         MotionKey k = key_at(hi);
         return Affine(k.row0, k.row1, k.row2);
     }
-    while (hi - lo > 1u) { // invariant: key[lo].time <= time < key[hi].time
+    // Invariant: key[lo].time <= time < key[hi].time. Tested at the bottom (bindings.glsl,
+    // "Loops on lavapipe").
+    if (hi - lo > 1u) do {
         uint mid = (lo + hi) / 2u;
         if (key_time(mid) <= time) lo = mid;
         else hi = mid;
-    }
+    } while (hi - lo > 1u);
     MotionKey a = key_at(lo);
     MotionKey b = key_at(hi);
     float u = (time - a.time) / (b.time - a.time);
