@@ -79,8 +79,22 @@ Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlob
             ctx, std::span<const uint32_t>(render_spv, sizeof(render_spv) / sizeof(uint32_t)),
             render_bindings(), static_cast<uint32_t>(sizeof(gpu::DispatchParams)), spec);
         for (uint32_t i = 0; i < gpu::BINDING_COUNT; ++i) pipeline_->bind_buffer(i, buffers_[i]);
+        compile_kernel();
     }
     reset();
+}
+
+// llvmpipe compiles a kernel at its first dispatch, not when the pipeline is made, unless Mesa's
+// shader cache (~/.cache/mesa_shader_cache) has it. The kernel is specialised for the scene's
+// features, the sampler and its epoch (the spp), so the first render at a new spp compiled in
+// its first pass: 0.3 s of a 0.05 s render on tools/converge's edges scene, counted as render
+// time. One workgroup whose pixels all lie right of the frame (render.comp returns at once)
+// moves that into the set-up, outside the passes' timers.
+void Renderer::compile_kernel() {
+    VkCommandBuffer cmd = ctx_.begin_commands();
+    const gpu::DispatchParams p{.tile_x = globals_.width, .tile_y = 0};
+    pipeline_->dispatch(cmd, &p, 1, 1);
+    ctx_.submit_and_wait(cmd);
 }
 
 Renderer::~Renderer() = default;

@@ -113,6 +113,8 @@ class Renderer {
     vk::Buffer& buffer(uint32_t binding) { return buffers_.at(binding); }
 
   private:
+    // One dispatch that renders nothing, so the driver compiles the kernel before any timed pass.
+    void compile_kernel();
     // Every pixel when band_starts is empty, else those bands (render_bands).
     void pass(uint32_t first_sample, uint32_t samples, std::span<const uint32_t> band_starts = {},
               uint32_t band_rows = 0);
