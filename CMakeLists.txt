@@ -110,6 +110,7 @@ add_library(drt_core STATIC
   host/render/film.cpp
   host/render/flatten.cpp
   host/render/geometry.cpp
+  host/render/guiding.cpp
   host/render/lights.cpp
   host/render/materials.cpp
   host/render/motion.cpp

@@ -14,6 +14,7 @@ layout(constant_id = SPEC_LIGHT_SAMPLES) const uint LIGHT_SAMPLES = 1u;
 layout(constant_id = SPEC_LOOP_LIMITED) const bool LOOP_LIMITED = false; // lavapipe
 layout(constant_id = SPEC_STRATA_X) const uint STRATA_X = 1u; // sampling.glsl
 layout(constant_id = SPEC_STRATA_Y) const uint STRATA_Y = 1u;
+layout(constant_id = SPEC_GUIDE_TARGETS) const uint GUIDE_TARGETS = 0u; // guiding.glsl
 
 const bool HAS_SPHERES = (FEATURES & FEATURE_SPHERES) != 0u;
 const bool HAS_AREA_LIGHTS = (FEATURES & FEATURE_AREA_LIGHTS) != 0u;

@@ -11,6 +11,7 @@
 #include "bindings.glsl"
 #include "bvh.glsl"
 #include "environment.glsl"
+#include "guiding.glsl"
 #include "lights.glsl"
 #include "materials.glsl"
 
@@ -163,9 +164,12 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // normal and ng the geometric normal, both facing the viewer. With n light samples, MIS weighs
 // the light strategy by n * pdf (Veach 9.2.4). Directions are judged against the shading
 // normal alone, as Mitsuba 3 does (no geometric test; a metal direction below it is absorbed
-// as fuzz() absorbs it); a shadow ray leaves from the side of the surface it goes to.
+// as fuzz() absorbs it); a shadow ray leaves from the side of the surface it goes to. Where
+// diffuse bounces are guided (guiding.glsl), the BSDF strategy's density is the mixture's,
+// `guide`, while f cos stays albedo cos / pi.
 vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, vec3 mirror,
-                  float roughness, float time, uint from, inout Sampler s, inout uint rays) {
+                  float roughness, GuideCones guide, float time, uint from, inout Sampler s,
+                  inout uint rays) {
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
@@ -185,6 +189,8 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             float cos_s = dot(n, ls.dir);
             float bsdf_pdf = HAS_ROUGH_SPECULAR && metal ? fuzz_pdf(ls.dir, mirror, roughness)
                                                          : max(cos_s, 0.0) / PI;
+            float f_cos = bsdf_pdf; // over albedo
+            if (HAS_GUIDING && !metal) bsdf_pdf = guided_pdf(guide, n, ls.dir);
             float weight = 1.0; // punctual: a delta light, no MIS
             if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
@@ -197,7 +203,7 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             if (usable && cos_s > 0.0 && bsdf_pdf > 0.0) {
                 rays++;
                 if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from))
-                    result += albedo * bsdf_pdf * ls.radiance * weight;
+                    result += albedo * f_cos * ls.radiance * weight;
             }
         } while (++k < count);
     }
@@ -284,12 +290,16 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     bool glass = HAS_GLASS && lobe == LOBE_GLASS;
     bool metal = HAS_METAL && lobe == LOBE_METAL;
     vec3 mirror = reflect(ray.dir, nv);
+    // The targets' cones, for next-event estimation's MIS and for the bounce alike.
+    GuideCones guide = no_guide();
+    if (HAS_GUIDING && !glass && !metal) guide = guide_cones(sh.p, nv, ray.time);
     // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
     // perfect mirror and glass are followed along their sampled direction only. One call
     // site for both lobes (bindings.glsl, "Loops on lavapipe").
     if (!glass && (!metal || m.roughness > 0.0))
         path.L += path.beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal,
-                                           mirror, m.roughness, ray.time, hit.prim, s, rays);
+                                           mirror, m.roughness, guide, ray.time, hit.prim, s,
+                                           rays);
     // The direction's numbers, after next-event estimation's, for whichever lobe.
     u.dir = next_2d(s);
     u.ball = HAS_ROUGH_SPECULAR ? next_1d(s) : 0.0;
@@ -307,11 +317,18 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
         path.prev_pdf = !HAS_ROUGH_SPECULAR || path.specular ? 0.0
                                                               : fuzz_pdf(dir, mirror, m.roughness);
     } else {
-        dir = cosine_hemisphere(nv, u.dir);
+        dir = guided_bounce(guide, nv, u.dir);
         float cos_o = dot(dir, nv);
         scattered = cos_o > 0.0;
         weight = m.base_color.rgb;
         path.prev_pdf = cos_o / PI;
+        if (HAS_GUIDING) {
+            // f cos / pdf with the mixture's pdf; a guided direction below the surface ends
+            // the path (f = 0 there).
+            path.prev_pdf = guided_pdf(guide, nv, dir);
+            scattered = scattered && path.prev_pdf > 0.0;
+            weight = scattered ? m.base_color.rgb * (cos_o / PI) / path.prev_pdf : vec3(0.0);
+        }
         path.specular = false;
     }
     path.beta *= weight;

@@ -19,6 +19,7 @@ namespace drt::gpu {
 using uint = uint32_t;
 using vec3 = glm::vec3;
 using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
 #define DRT_CONST inline constexpr
 #define DRT_FUNCTION inline constexpr
 #else
@@ -111,8 +112,10 @@ DRT_CONST uint SPEC_LOOP_LIMITED = 3; // 1 where loops stop after a fixed count 
 DRT_CONST uint SPEC_MOTION_POSES = 4;  // tracks whose poses a path holds (motion.glsl)
 DRT_CONST uint SPEC_STRATA_X = 5;      // the sampler's epoch: STRATA_X x STRATA_Y = spp
 DRT_CONST uint SPEC_STRATA_Y = 6;      //   (host/render/sampler.h, strata_grid)
-DRT_CONST uint SPEC_RENDER_COUNT = 7;  // the constants both render kernels take
+DRT_CONST uint SPEC_GUIDE_TARGETS = 7; // spheres that diffuse bounces are guided toward (guiding.glsl)
+DRT_CONST uint SPEC_RENDER_COUNT = 8;  // the constants both render kernels take
 DRT_CONST uint MOTION_POSES_MAX = 4;   // more tracks than this: searched per access
+DRT_CONST uint GUIDE_TARGETS_MAX = 4;  // SceneGlobals::guide_spheres holds this many
 DRT_CONST uint SPEC_ADAPTIVE_KERNEL = SPEC_RENDER_COUNT; // adaptive.comp: its ADAPTIVE_* mode
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
@@ -342,6 +345,7 @@ struct SceneGlobals {
     uint pad0;          // to a whole vec4
     uint pad1;
     uint pad2;
+    uvec4 guide_spheres; // the first SPEC_GUIDE_TARGETS: Sphere[] indices (guiding.glsl)
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -519,6 +523,7 @@ DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, seed, 132); DRT_AT(SceneGlobals, loop_probe, 140);
 DRT_AT(SceneGlobals, env_width, 144); DRT_AT(SceneGlobals, env_cos, 152);
+DRT_AT(SceneGlobals, guide_spheres, 176);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
 DRT_AT(DispatchParams, count_base, 20); DRT_AT(DispatchParams, film_width, 32);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);

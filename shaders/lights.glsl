@@ -34,11 +34,6 @@ uint pick_light(float u) {
     return lo;
 }
 
-// 1 - cos(theta_max) of the cone a sphere subtends, without cancellation for small spheres.
-float one_minus_cos_cone(float sin2_max) {
-    return sin2_max / (1.0 + sqrt(max(0.0, 1.0 - sin2_max)));
-}
-
 // Solid-angle pdf (without the pick) of reaching point q with normal nq on the emitter from p.
 float triangle_pdf(Triangle tri, vec3 p, vec3 q) {
     vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);

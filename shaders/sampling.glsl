@@ -283,6 +283,11 @@ vec2 uniform_triangle(vec2 u) {
     return vec2(1.0 - su, u.y * su);
 }
 
+// 1 - cos(theta_max) of the cone a sphere subtends, without cancellation for small spheres.
+float one_minus_cos_cone(float sin2_max) {
+    return sin2_max / (1.0 + sqrt(max(0.0, 1.0 - sin2_max)));
+}
+
 // Uniform direction in the cone of half-angle acos(cos_max) about axis (pbrt-v3 13.6.4);
 // pdf = 1 / (2 pi (1 - cos_max)).
 vec3 uniform_cone(vec3 axis, float cos_max, vec2 u) {

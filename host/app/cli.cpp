@@ -262,6 +262,13 @@ int run_info(const Options& o) {
                 scene.bounds_hi.z);
     print_textures(scene, flat);
     std::printf("features     %s\n", feature_list(features).c_str());
+    // The spheres diffuse bounces aim at (--guide; render/guiding.h), by their index among the
+    // scene's spheres.
+    std::printf("guided to    ");
+    if (flat.guide_spheres.empty()) std::printf("none");
+    for (size_t i = 0; i < flat.guide_spheres.size(); ++i)
+        std::printf("%ssphere %u", i ? ", " : "", flat.guide_spheres[i]);
+    std::printf("\n");
     std::printf("bvh          %zu nodes, depth %u, SAH cost %.3f, built in %.3f s\n",
                 flat.nodes.size(), flat.bvh.depth, flat.bvh.sah_cost, flat.bvh.build_seconds);
     return 0;

@@ -110,7 +110,7 @@ std::string scene_hash(const std::string& path) {
 std::string content_hash(const Options& o) {
     const std::string scene = scene_hash(o.scene);
     if (o.env.empty() && !o.background && o.env_rotate == 0.0f && o.env_intensity == 1.0f &&
-        o.sample_background == BackgroundSampling::Auto)
+        o.sample_background == BackgroundSampling::Auto && o.guiding == Guiding::Auto)
         return scene;
     Fnv1a h;
     h.add(scene.data(), scene.size());
@@ -123,6 +123,10 @@ std::string content_hash(const Options& o) {
     if (o.sample_background != BackgroundSampling::Auto) {
         const char* mode = o.sample_background == BackgroundSampling::On ? "sample-background on"
                                                                          : "sample-background off";
+        h.add(mode, std::strlen(mode));
+    }
+    if (o.guiding == Guiding::Off) {
+        const char* mode = "guide off";
         h.add(mode, std::strlen(mode));
     }
     return h.hex();

@@ -24,6 +24,7 @@ std::string usage() {
            "             [--resume IMAGE.partial.exr]\n"
            "             [--env MAP.exr|MAP.hdr] [--env-rotate DEG] [--env-intensity K]\n"
            "             [--background R,G,B] [--sample-background auto|on|off]\n"
+           "             [--guide auto|off]\n"
            "  drt view   SCENE.gltf [same options] [--frames N --screenshot SHOT.png]\n"
            "  drt info   SCENE.gltf\n"
            "  drt merge  PARTIAL.exr... --out IMAGE.exr [--png P] [--stats S] [--exposure EV]\n"
@@ -199,6 +200,15 @@ Options parse_options(int argc, char** argv) {
                 o.sample_background = BackgroundSampling::Off;
             else
                 throw Error("--sample-background wants auto, on or off, got '" + s + "'");
+        }
+        else if (a == "--guide") {
+            std::string s = value();
+            if (s == "auto")
+                o.guiding = Guiding::Auto;
+            else if (s == "off")
+                o.guiding = Guiding::Off;
+            else
+                throw Error("--guide wants auto or off, got '" + s + "'");
         }
         else if (a == "--sampler") {
             std::string s = value();

@@ -50,6 +50,7 @@ struct Options {
     float env_intensity = 1.0f;   // --env-intensity K
     std::optional<std::array<float, 3>> background; // --background R,G,B
     BackgroundSampling sample_background = BackgroundSampling::Auto; // --sample-background
+    Guiding guiding = Guiding::Auto; // --guide: diffuse bounces aimed at mirror and glass spheres
 };
 
 // Limits, with their reasons.

@@ -81,6 +81,7 @@ static void apply_environment(const Options& o, Scene& scene) {
 Scene load_scene(const Options& o) {
     Scene scene = load_gltf(o.scene, LoadOptions{o.camera});
     apply_environment(o, scene);
+    scene.guiding = o.guiding;
     if (!scene.warnings.empty()) {
         std::string line;
         for (const auto& w : scene.warnings) {

@@ -42,11 +42,16 @@ bool has_loop_limit(const vk::Context& ctx) {
     return driver_has_loop_limit(ctx.properties.deviceType, ctx.driver_id, ctx.driver_info);
 }
 
-std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
-                                            uint32_t sampler, uint32_t light_samples,
-                                            size_t tracks, uint32_t spp) {
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, const FlatScene& flat,
+                                            uint32_t features, uint32_t sampler,
+                                            uint32_t light_samples, uint32_t spp) {
     std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
+    const size_t tracks = flat.tracks.size();
     spec[gpu::SPEC_MOTION_POSES] = tracks <= gpu::MOTION_POSES_MAX ? uint32_t(tracks) : 0u;
+    // Nothing scatters without bounces: no bounce to guide.
+    spec[gpu::SPEC_GUIDE_TARGETS] = features & gpu::FEATURE_EMISSION_ONLY
+                                        ? 0u
+                                        : static_cast<uint32_t>(flat.guide_spheres.size());
     spec[gpu::SPEC_FEATURES] = features;
     spec[gpu::SPEC_SAMPLER] = sampler;
     spec[gpu::SPEC_LIGHT_SAMPLES] = light_samples;

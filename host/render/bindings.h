@@ -24,11 +24,11 @@ bool has_loop_limit(const vk::Context& ctx);
 bool driver_has_loop_limit(VkPhysicalDeviceType type, VkDriverId driver,
                            const std::string& driver_info);
 
-// The specialization constants of the render kernels, by layout.h's SPEC_* ids, for a scene of
-// `tracks` motion tracks rendered at `spp` (the sampler's epoch).
-std::vector<uint32_t> render_specialization(const vk::Context& ctx, uint32_t features,
-                                            uint32_t sampler, uint32_t light_samples,
-                                            size_t tracks, uint32_t spp);
+// The specialization constants of the render kernels, by layout.h's SPEC_* ids, for the
+// flattened scene (its motion tracks, its guide targets) rendered at `spp` (the sampler's epoch).
+std::vector<uint32_t> render_specialization(const vk::Context& ctx, const FlatScene& flat,
+                                            uint32_t features, uint32_t sampler,
+                                            uint32_t light_samples, uint32_t spp);
 
 // A flattened scene in buffers indexed by binding, with the accumulation sized for
 // film_pixels (0: the whole image; a region render's film holds only the region).

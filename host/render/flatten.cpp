@@ -6,6 +6,7 @@
 #include "render/environment.h"
 #include "render/features.h"
 #include "render/geometry.h"
+#include "render/guiding.h"
 #include "render/lights.h"
 #include "render/materials.h"
 #include "render/motion.h"
@@ -118,6 +119,7 @@ FlatScene flatten(const Scene& scene, const BvhOptions& bvh_options) {
     const bool alone = f.lights.empty() && f.punctual.empty();
     f.background_light = emits && (scene.sample_background == BackgroundSampling::On ||
                                    (scene.sample_background == BackgroundSampling::Auto && alone));
+    f.guide_spheres = guide_targets(f, scene.guiding);
     return f;
 }
 

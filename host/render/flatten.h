@@ -42,6 +42,8 @@ struct FlatScene {
     uint32_t env_width = 0, env_height = 0;
     // A uniform background that emits, sampled as a light (Scene::sample_background).
     bool background_light = false;
+    // The spheres diffuse bounces are guided toward (render/guiding.h), by Sphere[] index.
+    std::vector<uint32_t> guide_spheres;
     // At most gpu::SPHERE_LIST_MAX spheres stay out of the BVH, which then holds the triangles
     // alone, and every ray tests each sphere (shaders/bvh.glsl, FEATURE_SPHERE_LIST): on
     // lavapipe a leaf that may hold either kind runs both tests for each primitive.

@@ -40,6 +40,8 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.env_cos = std::cos(scene.environment.rotation);
     g.env_sin = std::sin(scene.environment.rotation);
     g.texel_split = flat.texel_split;
+    for (size_t i = 0; i < flat.guide_spheres.size() && i < gpu::GUIDE_TARGETS_MAX; ++i)
+        g.guide_spheres[int(i)] = flat.guide_spheres[i];
     return g;
 }
 
@@ -68,9 +70,8 @@ Renderer::Renderer(vk::Context& ctx, const FlatScene& flat, const gpu::SceneGlob
                      ? Region{0, 0, settings.width, settings.height}
                      : region_),
       buffers_(upload_scene(ctx, flat, globals, film_rect_.pixels())), timer_(ctx) {
-    std::vector<uint32_t> spec = render_specialization(ctx, features_, settings.sampler,
-                                                       settings.light_samples, flat.tracks.size(),
-                                                       settings.spp);
+    std::vector<uint32_t> spec = render_specialization(ctx, flat, features_, settings.sampler,
+                                                       settings.light_samples, settings.spp);
     if (settings.sampler == gpu::SAMPLER_ADAPTIVE) {
         adaptive_ = std::make_unique<AdaptiveSampler>(ctx, buffers_, spec, globals.width,
                                                       globals.height, settings.adaptive);

@@ -162,6 +162,10 @@ struct EnvironmentMap {
 // always, never, or only when it is the scene's one light (Auto, the default).
 enum class BackgroundSampling { Auto, On, Off };
 
+// --guide: diffuse bounces partly aimed at the mirror and glass spheres of a scene lit by
+// area lights (Auto, the default; host/render/guiding.h), or never.
+enum class Guiding { Auto, Off };
+
 struct Scene {
     std::vector<Triangle> triangles;
     std::vector<TriangleAttributes> attributes; // of the triangles that have any
@@ -178,6 +182,7 @@ struct Scene {
     // Whether the uniform background is sampled by next-event estimation too
     // (--sample-background; flatten.cpp decides `Auto`, features.cpp says what it costs).
     BackgroundSampling sample_background = BackgroundSampling::Auto;
+    Guiding guiding = Guiding::Auto; // --guide
     EnvironmentMap environment; // when it has pixels, it replaces the background
     std::vector<Image8> images;     // glTF's images, in its order (a failed one is empty)
     std::vector<Texture> textures;  // glTF's textures, in its order

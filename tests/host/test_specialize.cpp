@@ -42,7 +42,8 @@ testing::AssertionResult valid(const std::vector<uint32_t>& m) {
     return testing::AssertionFailure() << errors;
 }
 
-std::vector<uint32_t> render_values(uint32_t features, uint32_t sampler, bool loop_limited) {
+std::vector<uint32_t> render_values(uint32_t features, uint32_t sampler, bool loop_limited,
+                                    uint32_t guide_targets = 0) {
     std::vector<uint32_t> v(gpu::SPEC_RENDER_COUNT);
     v[gpu::SPEC_FEATURES] = features;
     v[gpu::SPEC_SAMPLER] = sampler;
@@ -51,13 +52,14 @@ std::vector<uint32_t> render_values(uint32_t features, uint32_t sampler, bool lo
     v[gpu::SPEC_MOTION_POSES] = 0;
     v[gpu::SPEC_STRATA_X] = 4; // 16 spp
     v[gpu::SPEC_STRATA_Y] = 4;
+    v[gpu::SPEC_GUIDE_TARGETS] = guide_targets;
     return v;
 }
 
 TEST(Specialize, FrozenKernelsAreValidAndKeepNoConstant) {
     const std::vector<uint32_t> original(kRender.begin(), kRender.end());
     ASSERT_TRUE(valid(original));
-    ASSERT_EQ(count_ops(original, 71, 1), 7); // the render kernel's seven constants
+    ASSERT_EQ(count_ops(original, 71, 1), 8); // the render kernel's eight constants
     // The Cornell box's bits (area lights, spheres, metal, a listed sphere), none, every one,
     // and random sets, with each sampler and loop mode.
     std::vector<uint32_t> sets = {
@@ -70,8 +72,10 @@ TEST(Specialize, FrozenKernelsAreValidAndKeepNoConstant) {
         for (uint32_t sampler : {gpu::SAMPLER_RANDOM, gpu::SAMPLER_SOBOL, gpu::SAMPLER_JITTERED}) {
             SCOPED_TRACE("features " + std::to_string(features) + " sampler " +
                          std::to_string(sampler));
-            std::vector<uint32_t> m =
-                vk::freeze_specialization(kRender, render_values(features, sampler, true));
+            // Scenes with spheres guide toward two of them (the checker scene's glass and mirror).
+            const uint32_t guide = features & gpu::FEATURE_SPHERES ? 2u : 0u;
+            std::vector<uint32_t> m = vk::freeze_specialization(
+                kRender, render_values(features, sampler, true, guide));
             ASSERT_FALSE(m.empty());
             EXPECT_TRUE(valid(m));
             EXPECT_EQ(count_ops(m, 71, 1), 0); // no SpecId left
@@ -79,7 +83,8 @@ TEST(Specialize, FrozenKernelsAreValidAndKeepNoConstant) {
         }
     }
     for (uint32_t kernel = 0; kernel <= gpu::ADAPTIVE_ARGS; ++kernel) {
-        std::vector<uint32_t> v = render_values(ALL_FEATURES, gpu::SAMPLER_ADAPTIVE, false);
+        std::vector<uint32_t> v =
+            render_values(ALL_FEATURES, gpu::SAMPLER_ADAPTIVE, false, gpu::GUIDE_TARGETS_MAX);
         v.push_back(kernel); // SPEC_ADAPTIVE_KERNEL
         std::vector<uint32_t> m = vk::freeze_specialization(kAdaptive, v);
         ASSERT_FALSE(m.empty()) << kernel;
@@ -107,6 +112,11 @@ TEST(Specialize, TheValuesGivenAreTheOnesFrozen) {
     std::vector<uint32_t> strata = render_values(f, gpu::SAMPLER_JITTERED, false);
     strata[gpu::SPEC_STRATA_Y] = 8; // 32 spp
     EXPECT_NE(base, vk::freeze_specialization(kRender, strata));
+    // A guide target adds the mixture's code (shaders/guiding.glsl); without one it is gone.
+    const std::vector<uint32_t> guided =
+        vk::freeze_specialization(kRender, render_values(f, gpu::SAMPLER_JITTERED, false, 1u));
+    EXPECT_NE(base, guided);
+    EXPECT_LT(base.size(), guided.size());
     // What a scene leaves out is gone from the module: a diffuse room's kernel is far smaller
     // than the one with every feature (measured 119 KB against 198 KB unfrozen for the
     // Cornell box's bits).

@@ -149,6 +149,8 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refusal("render " + ok + " --background nan,0,0" + tail, out);
     expect_refusal("render " + ok + " --sample-background yes" + tail, out);
     expect_refusal("render " + ok + " --sample-background" + tail, out);
+    expect_refusal("render " + ok + " --guide on" + tail, out);
+    expect_refusal("render " + ok + " --guide" + tail, out);
     expect_refusal("render " + ok + " --frobnicate" + tail, out);
     expect_refusal("render " + ok, out); // no --out
     expect_refusal("render " + ok + " --out /nonexistent/dir/x.exr", "/nonexistent/dir/x.exr");
@@ -209,6 +211,18 @@ TEST(Cli, StatsJsonHasTheContractFields) {
 TEST(Cli, InfoDescribesTheScene) {
     CliRun r = run_drt("info " + data + "valid/Box.gltf");
     EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(Cli, InfoNamesTheSpheresBouncesAreGuidedToward) {
+    // The default scene's glass ball (sphere 0) under its quad light is the one target
+    // (render/guiding.h: its gold ball is rough); --guide off leaves none.
+    const std::string scene = std::string(DRT_SCENES) + "/default.gltf";
+    CliRun on = run_drt("info " + scene);
+    EXPECT_EQ(on.code, 0) << on.err;
+    EXPECT_NE(on.out.find("guided to    sphere 0\n"), std::string::npos) << on.out;
+    CliRun off = run_drt("info " + scene + " --guide off");
+    EXPECT_EQ(off.code, 0) << off.err;
+    EXPECT_NE(off.out.find("guided to    none\n"), std::string::npos) << off.out;
 }
 
 TEST(Cli, InfoListsTexturesAndSaysOnceThatOcclusionIsNotUsed) {
