@@ -292,7 +292,7 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     vec3 mirror = reflect(ray.dir, nv);
     // The targets' cones, for next-event estimation's MIS and for the bounce alike.
     GuideCones guide = no_guide();
-    if (HAS_GUIDING && !glass && !metal) guide = guide_cones(sh.p, nv, ray.time);
+    if (HAS_GUIDING && !glass && !metal) guide = guide_cones(sh.p, nv);
     // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
     // perfect mirror and glass are followed along their sampled direction only. One call
     // site for both lobes (bindings.glsl, "Loops on lavapipe").

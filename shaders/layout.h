@@ -19,7 +19,6 @@ namespace drt::gpu {
 using uint = uint32_t;
 using vec3 = glm::vec3;
 using vec4 = glm::vec4;
-using uvec4 = glm::uvec4;
 #define DRT_CONST inline constexpr
 #define DRT_FUNCTION inline constexpr
 #else
@@ -345,7 +344,10 @@ struct SceneGlobals {
     uint pad0;          // to a whole vec4
     uint pad1;
     uint pad2;
-    uvec4 guide_spheres; // the first SPEC_GUIDE_TARGETS: Sphere[] indices (guiding.glsl)
+    // The spheres diffuse bounces are guided toward (guiding.glsl): xyz the centre, w the radius,
+    // the first SPEC_GUIDE_TARGETS of them. Read by every lane alike: a uniform load, where the
+    // Sphere[] table would be a gather.
+    vec4 guide_spheres[GUIDE_TARGETS_MAX];
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -496,6 +498,7 @@ static_assert(sizeof(TextureInfo) == 16 * TEXTURE_INFO_TEXELS);
 static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
+static_assert(GUIDE_TARGETS_MAX == 4, "shaders/guiding.glsl writes out one cone a target");
 static_assert(FEATURE_COUNT <= 32 && (FEATURE_TRIANGLE_LIST >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)

@@ -233,19 +233,18 @@ float next_1d(inout Sampler s) {
 
 // ---- Warps ---------------------------------------------------------------------------------
 
-// Concentric map of the unit square to the unit disk (Shirley & Chiu 1997; Suffern 6.5).
-vec2 concentric_disk(vec2 u) {
+// Concentric map of the unit square to the unit disk (Shirley & Chiu 1997; Suffern 6.5), in
+// polar form: the point r (cos theta, sin theta), r signed.
+vec2 concentric_polar(vec2 u) {
     vec2 o = 2.0 * u - 1.0;
     if (o.x == 0.0 && o.y == 0.0) return vec2(0.0);
-    float r, theta;
-    if (abs(o.x) > abs(o.y)) {
-        r = o.x;
-        theta = (PI / 4.0) * (o.y / o.x);
-    } else {
-        r = o.y;
-        theta = (PI / 2.0) - (PI / 4.0) * (o.x / o.y);
-    }
-    return r * vec2(cos(theta), sin(theta));
+    if (abs(o.x) > abs(o.y)) return vec2(o.x, (PI / 4.0) * (o.y / o.x));
+    return vec2(o.y, (PI / 2.0) - (PI / 4.0) * (o.x / o.y));
+}
+
+vec2 concentric_disk(vec2 u) {
+    vec2 p = concentric_polar(u);
+    return p.x * vec2(cos(p.y), sin(p.y));
 }
 
 // Uniform point in the unit ball from 3 numbers: direction uniform on the sphere, radius

@@ -15,9 +15,14 @@ std::vector<uint32_t> guide_targets(const FlatScene& flat, Guiding guiding) {
         const gpu::Sphere& s = flat.spheres[i];
         const gpu::Material& m = flat.materials[s.material];
         // The lobe choice of shaders/materials.glsl: glass with probability transmission,
-        // then metal with probability metallic.
-        const float specular = m.transmission + (1.0f - m.transmission) * m.metallic;
-        if (s.light == gpu::NONE && s.radius > 0.0f && m.roughness <= 0.0f && specular >= 0.5f)
+        // then metal with probability metallic. Glass balls are not targets: guided toward
+        // them, tools/race's checker scene kept its error (0.953 of Mitsuba's against 0.948)
+        // and scenes/glass.gltf its pixels' variance (1.00x) for 1.16x the time. A glass
+        // ball focuses its caustic close under it, where its cone is wide and the cosine lobe
+        // finds it; a mirror spreads its light far, where the ball looks small.
+        const float mirror = (1.0f - m.transmission) * m.metallic;
+        if (s.light == gpu::NONE && s.motion == gpu::NONE && s.radius > 0.0f &&
+            m.roughness <= 0.0f && mirror >= 0.5f)
             targets.push_back(i);
     }
     // The largest first, then in scene order.

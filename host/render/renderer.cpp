@@ -40,8 +40,10 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.env_cos = std::cos(scene.environment.rotation);
     g.env_sin = std::sin(scene.environment.rotation);
     g.texel_split = flat.texel_split;
-    for (size_t i = 0; i < flat.guide_spheres.size() && i < gpu::GUIDE_TARGETS_MAX; ++i)
-        g.guide_spheres[int(i)] = flat.guide_spheres[i];
+    for (size_t i = 0; i < flat.guide_spheres.size() && i < gpu::GUIDE_TARGETS_MAX; ++i) {
+        const gpu::Sphere& s = flat.spheres[flat.guide_spheres[i]];
+        g.guide_spheres[i] = glm::vec4(s.center, s.radius);
+    }
     return g;
 }
 

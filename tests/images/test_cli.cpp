@@ -214,12 +214,12 @@ TEST(Cli, InfoDescribesTheScene) {
 }
 
 TEST(Cli, InfoNamesTheSpheresBouncesAreGuidedToward) {
-    // The default scene's glass ball (sphere 0) under its quad light is the one target
-    // (render/guiding.h: its gold ball is rough); --guide off leaves none.
-    const std::string scene = std::string(DRT_SCENES) + "/default.gltf";
+    // fuzzy_metal's smooth mirror ball (sphere 2, "metal 0") under its quad light is the one
+    // target (render/guiding.h: its other metal balls are rough); --guide off leaves none.
+    const std::string scene = std::string(DRT_SCENES) + "/fuzzy_metal.gltf";
     CliRun on = run_drt("info " + scene);
     EXPECT_EQ(on.code, 0) << on.err;
-    EXPECT_NE(on.out.find("guided to    sphere 0\n"), std::string::npos) << on.out;
+    EXPECT_NE(on.out.find("guided to    sphere 2\n"), std::string::npos) << on.out;
     CliRun off = run_drt("info " + scene + " --guide off");
     EXPECT_EQ(off.code, 0) << off.err;
     EXPECT_NE(off.out.find("guided to    none\n"), std::string::npos) << off.out;

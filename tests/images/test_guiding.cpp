@@ -1,6 +1,6 @@
 // Guided diffuse bounces (shaders/guiding.glsl, host/render/guiding.cpp): which spheres are
 // targets, that the mixture leaves the image's expectation alone, and that it lowers the noise
-// of a caustic, the one thing it is for.
+// of a mirror ball's caustic, the one thing it is for.
 #include "images/helpers.h"
 #include "render/guiding.h"
 
@@ -34,26 +34,27 @@ void look(Scene& s, vec3 eye, vec3 at, float yfov) {
     s.camera.up = glm::normalize(glm::cross(s.camera.right, s.camera.forward));
 }
 
-// The floor under a 1 x 1 light; a glass ball between the two, which focuses the light into a
-// caustic on the floor; a mirror ball above the light; a rough metal ball and a diffuse ball
-// that are not targets. The camera looks down at the caustic.
+// The floor under a 1 x 1 light; a mirror ball beside the light's footprint, lit from above,
+// which throws the light it reflects across the floor (a caustic); a glass ball, a rough metal
+// ball and a diffuse ball that are not targets. The camera looks down at the floor beyond the
+// mirror (and the diffuse ball), where the mirror looks small.
 Scene caustic_scene() {
     Scene s = floor_under_light(1.0f);
     s.materials.push_back(glass());                      // 2
     s.materials.push_back(metal(vec3(0.9f), 0.0f));      // 3
     s.materials.push_back(metal(vec3(0.9f), 0.3f));      // 4
     s.materials.push_back(diffuse(vec3(0.5f, 0.2f, 0.2f))); // 5
-    s.spheres.push_back({vec3(0, 1.0f, 0), 0.25f, 2, 0});
-    s.spheres.push_back({vec3(0.3f, 3.0f, 0), 0.6f, 3, 0});
-    s.spheres.push_back({vec3(-1.5f, 0.4f, -0.5f), 0.4f, 4, 0});
-    s.spheres.push_back({vec3(1.4f, 0.3f, 0.6f), 0.3f, 5, 0});
-    look(s, vec3(0, 2.2f, 3.2f), vec3(0, 0, 0.1f), 0.25f);
+    s.spheres.push_back({vec3(-1.0f, 0.4f, 0), 0.3f, 2, 0});
+    s.spheres.push_back({vec3(0.9f, 0.8f, 0), 0.35f, 3, 0});
+    s.spheres.push_back({vec3(-1.5f, 0.4f, -1.2f), 0.4f, 4, 0});
+    s.spheres.push_back({vec3(1.4f, 0.3f, 1.0f), 0.3f, 5, 0});
+    look(s, vec3(0, 2.5f, 3.5f), vec3(2.2f, 0, 0.6f), 0.35f);
     return s;
 }
 
-TEST(Guiding, TargetsAreTheMirrorAndGlassSpheresOfAnAreaLitScene) {
+TEST(Guiding, TargetsAreTheMirrorBallsOfAnAreaLitScene) {
     Scene s = caustic_scene();
-    EXPECT_EQ(flatten(s).guide_spheres, (std::vector<uint32_t>{0, 1}));
+    EXPECT_EQ(flatten(s).guide_spheres, (std::vector<uint32_t>{1}));
     // --guide off, and a scene without an area light: none.
     s.guiding = Guiding::Off;
     EXPECT_TRUE(flatten(s).guide_spheres.empty());
@@ -68,9 +69,18 @@ TEST(Guiding, TargetsAreTheMirrorAndGlassSpheresOfAnAreaLitScene) {
     many.spheres[1].material = uint32_t(many.materials.size() - 1);
     for (uint32_t i = 0; i < 5; ++i)
         many.spheres.push_back({vec3(-3.0f + 0.8f * float(i), 0.3f, -2), 0.1f + 0.05f * float(i),
-                                i % 2 ? 2u : 3u, 0});
-    // Targets 0 (radius 0.45) and the new 4 to 8 (0.1 to 0.3): 0, 6, 7 and 8, in scene order.
-    EXPECT_EQ(flatten(many).guide_spheres, (std::vector<uint32_t>{0, 6, 7, 8}));
+                                3u, 0});
+    // The new mirrors 4 to 8 (radius 0.1 to 0.3): 5, 6, 7 and 8, in scene order.
+    EXPECT_EQ(flatten(many).guide_spheres, (std::vector<uint32_t>{5, 6, 7, 8}));
+    // Half a mirror is one; glass, or a mirror with some roughness, is not.
+    Scene half = caustic_scene();
+    half.materials[3].metallic = 0.5f;
+    EXPECT_EQ(flatten(half).guide_spheres, (std::vector<uint32_t>{1}));
+    half.materials[3].metallic = 0.4f;
+    EXPECT_TRUE(flatten(half).guide_spheres.empty());
+    half.materials[3].metallic = 1.0f;
+    half.materials[3].roughness = 0.01f;
+    EXPECT_TRUE(flatten(half).guide_spheres.empty());
 }
 
 // Guided and unguided renders of a scene: both are unbiased estimators of the same image, so
@@ -110,10 +120,10 @@ TEST(Guiding, NextEventEstimationWeighsByTheMixturesDensity) {
 }
 
 TEST(Guiding, TheMixtureLowersTheCausticsNoise) {
-    // The floor lit through the glass ball: the cosine lobe sends about 6 % of the floor's
-    // bounces into the ball's cone, the mixture 5 % more, uniform in it, where the light
-    // that the ball focuses comes from. The pixels' variance over seeds measured 0.46 of
-    // unguided.
+    // The floor lit by way of the mirror ball: where the ball looks small the cosine lobe
+    // sends few bounces into its cone, the mixture a tenth of them, uniform in it, where the
+    // reflected light comes from. The pixels' variance over seeds measured 0.28 of unguided
+    // (0.49 with seeds 300 to 311: the caustic's fireflies make the variance itself noisy).
     RenderSettings rs;
     rs.width = rs.height = 32;
     rs.spp = 16;
