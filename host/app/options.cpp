@@ -9,7 +9,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <string_view>
+#include <utility>
 
 namespace drt {
 
@@ -97,6 +99,21 @@ std::string checkpoint_path(const std::string& out) {
 }
 
 // "R,G,B": three numbers in [0, MAX_RADIANCE].
+// One of an option's named values; anything else is refused with the names, in their order.
+template <typename T>
+static T parse_choice(const std::string& option, const std::string& value,
+                      std::initializer_list<std::pair<const char*, T>> choices) {
+    std::string names;
+    size_t i = 0;
+    for (const auto& [name, v] : choices) {
+        if (value == name) return v;
+        names += i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ";
+        names += name;
+        ++i;
+    }
+    throw Error(option + " wants " + names + ", got '" + value + "'");
+}
+
 static std::array<float, 3> parse_rgb(const std::string& option, const std::string& value) {
     std::array<float, 3> rgb{};
     size_t start = 0;
@@ -190,42 +207,22 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--env-intensity")
             o.env_intensity = parse_float(a, value(), 0.0f, MAX_RADIANCE);
         else if (a == "--background") o.background = parse_rgb(a, value());
-        else if (a == "--sample-background") {
-            std::string s = value();
-            if (s == "auto")
-                o.sample_background = BackgroundSampling::Auto;
-            else if (s == "on")
-                o.sample_background = BackgroundSampling::On;
-            else if (s == "off")
-                o.sample_background = BackgroundSampling::Off;
-            else
-                throw Error("--sample-background wants auto, on or off, got '" + s + "'");
-        }
-        else if (a == "--guide") {
-            std::string s = value();
-            if (s == "auto")
-                o.guiding = Guiding::Auto;
-            else if (s == "off")
-                o.guiding = Guiding::Off;
-            else
-                throw Error("--guide wants auto or off, got '" + s + "'");
-        }
-        else if (a == "--sampler") {
-            std::string s = value();
-            if (s == "random")
-                o.sampler = gpu::SAMPLER_RANDOM;
-            else if (s == "regular")
-                o.sampler = gpu::SAMPLER_REGULAR;
-            else if (s == "jittered")
-                o.sampler = gpu::SAMPLER_JITTERED;
-            else if (s == "sobol")
-                o.sampler = gpu::SAMPLER_SOBOL;
-            else if (s == "adaptive")
-                o.sampler = gpu::SAMPLER_ADAPTIVE;
-            else
-                throw Error("--sampler wants random, regular, jittered, adaptive or sobol, got '" +
-                            s + "'");
-        } else if (!a.empty() && a[0] == '-') {
+        else if (a == "--sample-background")
+            o.sample_background = parse_choice<BackgroundSampling>(
+                a, value(),
+                {{"auto", BackgroundSampling::Auto}, {"on", BackgroundSampling::On},
+                 {"off", BackgroundSampling::Off}});
+        else if (a == "--guide")
+            o.guiding = parse_choice<Guiding>(a, value(),
+                                              {{"auto", Guiding::Auto}, {"off", Guiding::Off}});
+        else if (a == "--sampler")
+            o.sampler = parse_choice<uint32_t>(a, value(),
+                                               {{"random", gpu::SAMPLER_RANDOM},
+                                                {"regular", gpu::SAMPLER_REGULAR},
+                                                {"jittered", gpu::SAMPLER_JITTERED},
+                                                {"adaptive", gpu::SAMPLER_ADAPTIVE},
+                                                {"sobol", gpu::SAMPLER_SOBOL}});
+        else if (!a.empty() && a[0] == '-') {
             throw Error("unknown option '" + a + "'");
         } else if (merge) {
             o.parts.push_back(a);
