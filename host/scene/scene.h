@@ -162,8 +162,8 @@ struct EnvironmentMap {
 // always, never, or only when it is the scene's one light (Auto, the default).
 enum class BackgroundSampling { Auto, On, Off };
 
-// --guide: diffuse bounces partly aimed at the mirror and glass spheres of a scene lit by
-// area lights (Auto, the default; host/render/guiding.h), or never.
+// --guide: diffuse bounces partly aimed at the mirror balls of a scene lit by area lights
+// (Auto, the default; host/render/guiding.h), or never.
 enum class Guiding { Auto, Off };
 
 struct Scene {
