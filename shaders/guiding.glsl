@@ -20,10 +20,12 @@
 
 const bool HAS_GUIDING = GUIDE_TARGETS > 0u;
 // Share of a guided vertex's bounces that aim at a target. tools/race's Cornell box, relMSE
-// against Mitsuba's: 0.993 unguided, 0.545 at 0.3, 0.637 at 0.1; its checker scene, where the
-// mirror's caustic is a smaller part of the noise, lost at 0.3 (1.06 against 0.948) and gained
-// at 0.1 (README "Guided bounces").
-const float GUIDE_FRACTION = 0.1;
+// against Mitsuba's: 0.993 unguided, 0.545 at 0.3, 0.609 at 1/8, 0.639 at 0.1; its checker
+// scene, where the mirror's caustic is a smaller part of the noise, lost at 0.3 (1.06 against
+// 0.948) and gained at 1/8 (0.861) and 0.1 (0.866). A power of two keeps the strata of a
+// Sobol' net in the guided part of the first number (sobol at 1/8 against 0.1: cornell 0.624
+// against 0.645, checker 0.867 against 0.891; README "Guided bounces").
+const float GUIDE_FRACTION = 0.125;
 // A target whose cone is narrower than this (1 - cos of its half-angle, about 0.8 degrees) is
 // not guided toward: its caustic is faint, and float rounding at the rim of so thin a cone
 // would judge a fair share of its own samples outside it (a density that no longer matches).

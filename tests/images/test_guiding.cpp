@@ -106,7 +106,8 @@ TEST(Guiding, NextEventEstimationWeighsByTheMixturesDensity) {
     // light, so light samples fall inside a target's cone. MIS then has to weigh them with the
     // mixture's density, as the bounce does; weighed with the cosine lobe's alone, the two
     // strategies' weights no longer sum to one there, and the floor came out 7 % too bright
-    // (0.472 against 0.441, with a standard error of 0.00018 for the difference).
+    // (0.472 against 0.441, with a standard error of 0.00018 for the difference; measured with
+    // a tenth of the bounces guided).
     Scene s = floor_under_light(2.0f);
     s.materials.push_back(metal(vec3(0.9f), 0.0f));
     s.spheres.push_back({vec3(0, 3.0f, 0), 0.6f, 2, 0});
@@ -123,7 +124,7 @@ TEST(Guiding, TheMixtureLowersTheCausticsNoise) {
     // The floor lit by way of the mirror ball: where the ball looks small the cosine lobe
     // sends few bounces into its cone, the mixture a tenth of them, uniform in it, where the
     // reflected light comes from. The pixels' variance over seeds measured 0.28 of unguided
-    // (0.49 with seeds 300 to 311: the caustic's fireflies make the variance itself noisy).
+    // (0.35 with seeds 300 to 311: the caustic's fireflies make the variance itself noisy).
     RenderSettings rs;
     rs.width = rs.height = 32;
     rs.spp = 16;
