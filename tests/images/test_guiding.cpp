@@ -122,7 +122,7 @@ TEST(Guiding, NextEventEstimationWeighsByTheMixturesDensity) {
 
 TEST(Guiding, TheMixtureLowersTheCausticsNoise) {
     // The floor lit by way of the mirror ball: where the ball looks small the cosine lobe
-    // sends few bounces into its cone, the mixture a tenth of them, uniform in it, where the
+    // sends few bounces into its cone, the mixture an eighth of them, uniform in it, where the
     // reflected light comes from. The pixels' variance over seeds measured 0.28 of unguided
     // (0.35 with seeds 300 to 311: the caustic's fireflies make the variance itself noisy).
     RenderSettings rs;
