@@ -90,7 +90,7 @@ void take_if_picked(vec4 cone, float pdf, uint pick, inout uint seen, inout vec4
 // Both strategies give a point r (cos phi, sin phi) in the plane of an axis and a height z
 // over it: Malley's cosine lobe about n (sampling.glsl, cosine_hemisphere), or uniform in the
 // cone about the target's axis (uniform_cone). The two sides of the choice only set those
-// numbers, and one sine, cosine and frame serve both: on lavapipe every lane runs both sides
+// numbers, and one sine, cosine and frame (about_axis) serve both: on lavapipe every lane runs both sides
 // of a branch, and written as the two functions, the mixture cost 1.10x a scene's render
 // time with the cone never chosen.
 vec3 guided_bounce(GuideCones g, vec3 n, vec2 u) {
@@ -118,9 +118,7 @@ vec3 guided_bounce(GuideCones g, vec3 n, vec2 u) {
         phi = p.y;
         z = sqrt(max(0.0, 1.0 - r * r));
     }
-    vec3 t, b;
-    onb(axis, t, b);
-    return normalize(r * cos(phi) * t + r * sin(phi) * b + z * axis);
+    return about_axis(axis, r * vec2(cos(phi), sin(phi)), z);
 }
 
 // pdf where dir lies in the cone, else 0.

@@ -266,14 +266,19 @@ void onb(vec3 n, out vec3 t, out vec3 b) {
     b = vec3(c, sgn + n.y * n.y * a, -n.y);
 }
 
+// The direction d.x t + d.y b + z axis in the frame of axis (onb), normalised: the last step
+// of every warp to directions about an axis below.
+vec3 about_axis(vec3 axis, vec2 d, float z) {
+    vec3 t, b;
+    onb(axis, t, b);
+    return normalize(d.x * t + d.y * b + z * axis);
+}
+
 // Cosine-weighted direction about n (Malley's method: disk point lifted to the hemisphere);
 // pdf = cos(theta) / pi.
 vec3 cosine_hemisphere(vec3 n, vec2 u) {
     vec2 d = concentric_disk(u);
-    float z = sqrt(max(0.0, 1.0 - dot(d, d)));
-    vec3 t, b;
-    onb(n, t, b);
-    return normalize(d.x * t + d.y * b + z * n);
+    return about_axis(n, d, sqrt(max(0.0, 1.0 - dot(d, d))));
 }
 
 // Uniform point on a triangle as barycentrics (b1, b2) (pbrt-v3 13.6.5): b0 = 1 - b1 - b2.
@@ -293,9 +298,7 @@ vec3 uniform_cone(vec3 axis, float cos_max, vec2 u) {
     float cos_t = (1.0 - u.x) + u.x * cos_max;
     float sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
     float phi = 2.0 * PI * u.y;
-    vec3 t, b;
-    onb(axis, t, b);
-    return normalize(sin_t * cos(phi) * t + sin_t * sin(phi) * b + cos_t * axis);
+    return about_axis(axis, sin_t * vec2(cos(phi), sin(phi)), cos_t);
 }
 
 // Uniform direction on the unit sphere.
