@@ -33,6 +33,8 @@ const bool HAS_ALPHA = (FEATURES & FEATURE_ALPHA) != 0u;
 // the two: glslang 11 emits invalid SPIR-V for `&&` between specialization constants.)
 const bool HAS_SPHERE_LIGHTS = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS)) ==
                                (FEATURE_SPHERES | FEATURE_SPHERE_LIGHTS);
+// Quad lights (layout.h LIGHT_QUAD): the corner selection of their sampling.
+const bool HAS_QUAD_LIGHTS = (FEATURES & FEATURE_QUAD_LIGHTS) != 0u;
 // Fuzzy metal or glass: the ball perturbation, its density and next-event estimation at metal.
 // Without it every metal and glass is a perfect mirror or dielectric.
 const bool HAS_ROUGH_SPECULAR = (FEATURES & FEATURE_ROUGH_SPECULAR) != 0u;
@@ -134,7 +136,8 @@ Material material_at(uint i) {
 
 AreaLight light_at(uint i) {
     uvec4 a = DRT_TEXEL(light_texels, AREA_LIGHT_TEXELS, i, 0u);
-    return AreaLight(a.x, a.y, uintBitsToFloat(a.z), uintBitsToFloat(a.w));
+    uvec4 b = DRT_TEXEL(light_texels, AREA_LIGHT_TEXELS, i, 1u); // read only by LIGHT_QUAD code
+    return AreaLight(a.x, a.y, uintBitsToFloat(a.z), uintBitsToFloat(a.w), b.x, b.y, b.z, b.w);
 }
 
 PunctualLight punctual_at(uint i) {

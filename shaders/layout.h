@@ -94,7 +94,8 @@ DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
 // tests each triangle too (bvh.glsl). A property of the flattened scene
 // (FlatScene::triangles_listed).
 DRT_CONST uint FEATURE_TRIANGLE_LIST = 1u << 19;
-DRT_CONST uint FEATURE_COUNT = 20; // bits in use (host/render/features.cpp names each)
+DRT_CONST uint FEATURE_QUAD_LIGHTS = 1u << 20; // a LIGHT_QUAD: its sampling and its pdf's half
+DRT_CONST uint FEATURE_COUNT = 21; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
 DRT_CONST uint TRIANGLE_LIST_MAX = 8;
 // The images' texels a binding takes before the rest go to BINDING_TEXELS_HIGH: 2^27, the
@@ -261,14 +262,24 @@ struct TriangleCorners {
 
 DRT_CONST uint LIGHT_TRIANGLE = 0;
 DRT_CONST uint LIGHT_SPHERE = 1;
+// Two emissive triangles of one material and equal area that share an edge (a glTF quad),
+// sampled as one light through one continuous map of the unit square (lights.glsl), so the
+// sample's 2D strata cover the quad as they would a square.
+DRT_CONST uint LIGHT_QUAD = 2;
 
 // An emitter sampled by next-event estimation. Lights are picked in proportion to power:
 // cdf is the running sum of the pick probabilities, up to and including this light.
 struct AreaLight {
-    uint kind; // LIGHT_TRIANGLE or LIGHT_SPHERE
-    uint prim; // index into Triangle[] or Sphere[]
+    uint kind; // LIGHT_TRIANGLE, LIGHT_SPHERE or LIGHT_QUAD
+    uint prim; // index into Triangle[] or Sphere[]; a quad's first triangle
     float pick_probability;
     float cdf;
+    // LIGHT_QUAD only: the second triangle, and the corner of each (the vertex off the shared
+    // edge: 0, 1 or 2) in bits 0-1 (prim's) and 2-3 (partner's).
+    uint partner;
+    uint corners;
+    uint pad0;
+    uint pad1;
 };
 
 DRT_CONST uint PUNCTUAL_POINT = 0;
@@ -474,7 +485,7 @@ DRT_CONST uint TRIANGLE_TEXELS = 3;
 DRT_CONST uint NORMALS_TEXELS = 3;
 DRT_CONST uint SPHERE_TEXELS = 2;
 DRT_CONST uint MATERIAL_TEXELS = 4;
-DRT_CONST uint AREA_LIGHT_TEXELS = 1;
+DRT_CONST uint AREA_LIGHT_TEXELS = 2;
 DRT_CONST uint PUNCTUAL_TEXELS = 4;
 DRT_CONST uint TRACK_TEXELS = 1;
 DRT_CONST uint KEY_TEXELS = 4;
@@ -499,7 +510,7 @@ static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
 static_assert(GUIDE_TARGETS_MAX == 4, "shaders/guiding.glsl writes out one cone a target");
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_TRIANGLE_LIST >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_QUAD_LIGHTS >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);
@@ -514,7 +525,7 @@ DRT_AT(Material, roughness, 36); DRT_AT(Material, transmission, 40); DRT_AT(Mate
 DRT_AT(Material, flags, 48); DRT_AT(Material, alpha_cutoff, 52); DRT_AT(Material, normal_scale, 56);
 DRT_AT(TextureSlot, texture, 12); DRT_AT(TextureSlot, texcoord, 28);
 DRT_AT(AreaLight, kind, 0); DRT_AT(AreaLight, prim, 4); DRT_AT(AreaLight, pick_probability, 8);
-DRT_AT(AreaLight, cdf, 12);
+DRT_AT(AreaLight, cdf, 12); DRT_AT(AreaLight, partner, 16); DRT_AT(AreaLight, corners, 20);
 DRT_AT(PunctualLight, position, 0); DRT_AT(PunctualLight, kind, 12);
 DRT_AT(PunctualLight, direction, 16); DRT_AT(PunctualLight, cos_outer, 28);
 DRT_AT(PunctualLight, intensity, 32); DRT_AT(PunctualLight, cos_inner, 44);
@@ -538,7 +549,7 @@ static_assert(sizeof(Triangle) == 48);
 static_assert(sizeof(TriangleNormals) == 48);
 static_assert(sizeof(Sphere) == 32);
 static_assert(sizeof(Material) == 64);
-static_assert(sizeof(AreaLight) == 16);
+static_assert(sizeof(AreaLight) == 32);
 static_assert(sizeof(PunctualLight) == 64);
 static_assert(sizeof(MotionKey) == 64);
 static_assert(sizeof(MotionTrack) == 16);

@@ -1,6 +1,7 @@
 // lights.glsl — next-event estimation. Area lights (emissive triangles and spheres) are picked
 // in proportion to power and sampled for soft shadows: triangles uniformly by area (the course
-// notes' r = c + xi1 a + xi2 b, on a triangle: pbrt-v3 13.6.5), spheres by the solid angle they
+// notes' r = c + xi1 a + xi2 b, on a triangle: pbrt-v3 13.6.5), the two triangles of a quad
+// together by one map of the unit square (quad_barycentrics), spheres by the solid angle they
 // subtend (pbrt-v3 14.2.2). Punctual lights (KHR_lights_punctual) give hard shadows.
 // All pdfs are per unit solid angle at the shading point and include the pick probability.
 #ifndef DRT_LIGHTS_GLSL
@@ -57,10 +58,32 @@ float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
 
 // pdf that next-event estimation would have chosen point q of primitive `prim` from p.
 float area_light_pdf(uint light, uint prim, vec3 p, vec3 q, float time) {
-    float pick = light_at(light).pick_probability;
+    AreaLight l = light_at(light);
+    float pick = l.pick_probability;
+    // A quad places half its samples in each triangle (quad_barycentrics).
+    if (HAS_QUAD_LIGHTS && l.kind == LIGHT_QUAD) pick *= 0.5;
     if (!HAS_SPHERE_LIGHTS || prim < globals.num_triangles)
         return pick * triangle_pdf(triangle_at(prim, time), p, q);
     return pick * sphere_pdf(sphere_at(prim - globals.num_triangles, time), p, q);
+}
+
+// Where u of the unit square lands on a quad light: its lower-left half (x + y <= 1) on the
+// first triangle, the upper-right half on the second, each by the affine map that sends (0, 0)
+// to the triangle's corner (its vertex off the shared edge) and (1, 0), (0, 1) to the next two
+// vertices. The second triangle takes 1 - u, so the two maps agree on the diagonal, where both
+// give the shared edge: the map is continuous, and affine across the whole square when the
+// quad is a parallelogram, so the square's strata become the quad's. The first triangle's
+// edge from corner + 1 to corner + 2 is the second's from its corner + 2 to corner + 1 (they
+// are wound alike), which is what makes the two ends meet. Returns the barycentrics (weights
+// of p1 and p2) on triangle `prim`, which it sets.
+vec2 quad_barycentrics(AreaLight light, vec2 u, out uint prim) {
+    bool second = u.x + u.y > 1.0;
+    prim = second ? light.partner : light.prim;
+    uint corner = second ? (light.corners >> 2u) & 3u : light.corners & 3u;
+    vec2 xy = second ? 1.0 - u : u;
+    float w = max(0.0, 1.0 - xy.x - xy.y); // the corner's weight
+    // Weights (w, x, y) on the vertices (corner, corner + 1, corner + 2), as (p1's, p2's).
+    return corner == 0u ? xy : corner == 1u ? vec2(w, xy.x) : vec2(xy.y, w);
 }
 
 LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
@@ -80,10 +103,17 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     if (light.pick_probability <= 0.0) return ls;
     float lo = li > 0u ? light_at(li - 1u).cdf : 0.0;
     u.x = clamp((u.x - lo) / (light.cdf - lo), 0.0, ONE_MINUS_EPSILON);
-    ls.prim = light.kind == LIGHT_TRIANGLE ? light.prim : globals.num_triangles + light.prim;
-    if (!HAS_SPHERE_LIGHTS || light.kind == LIGHT_TRIANGLE) {
-        Triangle tri = triangle_at(light.prim, time);
-        vec2 b = uniform_triangle(u);
+    ls.prim = light.kind != LIGHT_SPHERE ? light.prim : globals.num_triangles + light.prim;
+    if (!HAS_SPHERE_LIGHTS || light.kind != LIGHT_SPHERE) {
+        vec2 b;
+        float half_pick = 1.0;
+        if (HAS_QUAD_LIGHTS && light.kind == LIGHT_QUAD) {
+            b = quad_barycentrics(light, u, ls.prim);
+            half_pick = 0.5;
+        } else {
+            b = uniform_triangle(u);
+        }
+        Triangle tri = triangle_at(ls.prim, time);
         vec3 q = (1.0 - b.x - b.y) * tri.p0 + b.x * tri.p1 + b.y * tri.p2;
         vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
         vec3 w = q - p;
@@ -98,9 +128,9 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
         ls.radiance = m.emission.rgb;
         // A textured emitter: picked and placed by its factor alone, its texture (and alpha
         // coverage) evaluated at the point placed (textures.glsl, emissive_texture_at).
-        if (HAS_TEXTURES) ls.radiance *= emissive_texture_at(tri.material, light.prim, b);
-        if (HAS_ALPHA) ls.radiance *= emitter_coverage(tri.material, light.prim, b);
-        ls.pdf = light.pick_probability * triangle_pdf(tri, p, q);
+        if (HAS_TEXTURES) ls.radiance *= emissive_texture_at(tri.material, ls.prim, b);
+        if (HAS_ALPHA) ls.radiance *= emitter_coverage(tri.material, ls.prim, b);
+        ls.pdf = half_pick * light.pick_probability * triangle_pdf(tri, p, q);
     } else {
         Sphere sp = sphere_at(light.prim, time);
         Material m = material_at(sp.material);

@@ -12,7 +12,7 @@ const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
     "alpha",   "sphere-lights", "rough-specular", "emission-only", "sphere-list", "spheres-only",
-    "split-texels", "triangle-list"};
+    "split-texels", "triangle-list", "quad-lights"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -57,7 +57,9 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     if (!flat.spheres.empty() && flat.triangles.empty()) f |= gpu::FEATURE_SPHERES_ONLY;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;
     for (const gpu::AreaLight& l : flat.lights)
-        if (l.kind == gpu::LIGHT_SPHERE) f |= gpu::FEATURE_SPHERE_LIGHTS;
+        f |= l.kind == gpu::LIGHT_SPHERE ? gpu::FEATURE_SPHERE_LIGHTS
+             : l.kind == gpu::LIGHT_QUAD ? gpu::FEATURE_QUAD_LIGHTS
+                                         : 0u;
     if (!flat.punctual.empty()) f |= gpu::FEATURE_PUNCTUAL_LIGHTS;
     if (!flat.normals.empty()) f |= gpu::FEATURE_SHADING_NORMALS;
     if (globals.aperture_radius > 0.0f) f |= gpu::FEATURE_THIN_LENS;

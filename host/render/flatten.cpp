@@ -53,7 +53,7 @@ void order_triangles_as_leaves(FlatScene& f) {
     // The inverse, only where something names triangles by id (10M random writes cost a
     // good part of a second).
     bool triangle_lights = false;
-    for (const gpu::AreaLight& l : f.lights) triangle_lights |= l.kind == gpu::LIGHT_TRIANGLE;
+    for (const gpu::AreaLight& l : f.lights) triangle_lights |= l.kind != gpu::LIGHT_SPHERE;
     std::vector<uint32_t> new_of_old;
     if (triangle_lights || !triangles_alone) {
         new_of_old.resize(nt);
@@ -64,8 +64,10 @@ void order_triangles_as_leaves(FlatScene& f) {
     else
         for (uint32_t& p : f.prim_index)
             if (p < nt) p = new_of_old[p];
-    for (gpu::AreaLight& l : f.lights)
-        if (l.kind == gpu::LIGHT_TRIANGLE) l.prim = new_of_old[l.prim];
+    for (gpu::AreaLight& l : f.lights) {
+        if (l.kind != gpu::LIGHT_SPHERE) l.prim = new_of_old[l.prim];
+        if (l.kind == gpu::LIGHT_QUAD) l.partner = new_of_old[l.partner];
+    }
 }
 
 } // namespace

@@ -49,6 +49,14 @@ const Case CASES[] = {
          s.spheres.push_back(Sphere{});
      }},
     {gpu::FEATURE_AREA_LIGHTS, [](Scene& s) { s.materials[1].emission = glm::vec3(1.0f); }},
+    // Two emitting triangles that share an edge, wound alike, of equal area: one quad light.
+    {gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_QUAD_LIGHTS,
+     [](Scene& s) {
+         s.materials[1].emission = glm::vec3(1.0f);
+         s.triangles[1].p[0] = glm::vec3(1, 1, 0);
+         s.triangles[1].p[1] = glm::vec3(0, 1, 0);
+         s.triangles[1].p[2] = glm::vec3(1, 0, 0);
+     }},
     {gpu::FEATURE_PUNCTUAL_LIGHTS, [](Scene& s) { s.punctual_lights.push_back({}); }},
     // Metal and glass as perfect mirror and dielectric; with roughness they need fuzz() too.
     {gpu::FEATURE_METAL,

@@ -129,6 +129,37 @@ TEST(SoftShadows, IrradianceMatchesLambertsPolygonFormula) {
     }
 }
 
+TEST(SoftShadows, AQuadLightKeepsItsSamplesStrataAcrossThePenumbra) {
+    // shadow_scene's light two ways, over a ball's penumbra: as one LIGHT_QUAD (both triangles
+    // of one material), whose map of the unit square is affine (lights.glsl,
+    // quad_barycentrics), so each 2D stratum of the light sample is a cell of the square; and as
+    // two triangle lights (two materials of equal emission), where the pick spends u.x and each
+    // half of the square is warped onto a triangle by the sqrt map, so the strata reach the
+    // penumbra as slivers. Both are unbiased (the test above renders the quad); the quad's
+    // pixels must vary less from seed to seed. Measured at 64 spp, jittered, eight seeds:
+    // 0.65-0.69 of the triangles' variance over seeds 0-23 (0.63-0.70 with four); asserted
+    // below 0.8.
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    rs.spp = 64;
+    rs.max_bounces = 1;
+    Scene quad_light = shadow_scene(false);
+    Sphere ball;
+    ball.center = glm::vec3(0.1f, 1.0f, 0.05f);
+    ball.radius = 0.3f;
+    ball.material = 2; // black
+    quad_light.spheres.push_back(ball);
+    Scene two_lights = quad_light;
+    two_lights.materials.push_back(two_lights.materials[1]);
+    two_lights.triangles[3].material = 3; // the light's second triangle (shadow_scene's order)
+    ASSERT_EQ(flatten(quad_light).lights.size(), 1u);
+    ASSERT_EQ(flatten(quad_light).lights[0].kind, gpu::LIGHT_QUAD);
+    ASSERT_EQ(flatten(two_lights).lights.size(), 2u);
+    const double quad = seed_stats(quad_light, rs, 8, 0).mean_pixel_variance;
+    const double triangles = seed_stats(two_lights, rs, 8, 0).mean_pixel_variance;
+    EXPECT_LT(quad, 0.8 * triangles) << "quad " << quad << " triangles " << triangles;
+}
+
 // ---- Depth of field -------------------------------------------------------------------------
 
 TEST(DepthOfField, PointOffTheFocalPlaneBlursToTheCircleOfConfusion) {

@@ -378,7 +378,8 @@ TEST(Stability, DegeneratePrimitivesAreInvisibleAndNeverNaN) {
     off.intensity = vec3(0.0f); // zero power: skipped, no shadow ray
     s.punctual_lights.push_back(off);
     FlatScene flat = flatten(s);
-    EXPECT_EQ(flat.lights.size(), 2u) << "only the square light's two triangles have power";
+    ASSERT_EQ(flat.lights.size(), 1u) << "only the square light's two triangles have power";
+    EXPECT_EQ(flat.lights[0].kind, gpu::LIGHT_QUAD) << "and they make one quad";
     RenderSettings rs;
     rs.width = rs.height = 24;
     rs.spp = 16;

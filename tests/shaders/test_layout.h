@@ -8,6 +8,7 @@
 #ifdef __cplusplus
 namespace drt::gpu {
 using uvec4 = glm::uvec4;
+using vec2 = glm::vec2;
 #endif
 
 // film.comp: the film's fixed point (shaders/film.glsl) of a and b, and of their sum.
@@ -120,7 +121,21 @@ struct EnvResult {
     float pad0;
 };
 
+// lights.comp: where u of the unit square lands on quad light `light` (lights.glsl,
+// quad_barycentrics) of the scene.
+struct QuadCase {
+    vec2 u;
+    uint light;
+    uint pad0;
+};
+struct QuadResult {
+    vec3 point; // on the triangle it picked, from the barycentrics it gave
+    uint prim;
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(QuadCase) == 16);
+static_assert(sizeof(QuadResult) == 16);
 static_assert(sizeof(EnvCase) == 32);
 static_assert(sizeof(EnvResult) == 48);
 static_assert(sizeof(TextureCase) == 48);
