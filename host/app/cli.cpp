@@ -238,7 +238,11 @@ int run_info(const Options& o) {
     std::printf("triangles    %zu\n", scene.triangles.size());
     std::printf("spheres      %zu\n", scene.spheres.size());
     std::printf("materials    %zu (including drt's default)\n", scene.materials.size());
-    std::printf("area lights  %zu\n", flat.lights.size());
+    size_t quads = 0;
+    for (const gpu::AreaLight& l : flat.lights) quads += l.kind == gpu::LIGHT_QUAD;
+    std::printf("area lights  %zu", flat.lights.size());
+    if (quads > 0) std::printf(" (quads: %zu, each two triangles sampled as one)", quads);
+    std::printf("\n");
     std::printf("punctual     %zu\n", scene.punctual_lights.size());
     std::printf("cameras      %zu", scene.camera_names.size());
     for (const auto& n : scene.camera_names)

@@ -225,6 +225,16 @@ TEST(Cli, InfoNamesTheSpheresBouncesAreGuidedToward) {
     EXPECT_NE(off.out.find("guided to    none\n"), std::string::npos) << off.out;
 }
 
+TEST(Cli, InfoSaysWhichAreaLightsAreQuads) {
+    // tools/make_scenes.py writes soft_shadows' light as one quad of two triangles (render/
+    // lights.h, pair_quads).
+    CliRun r = run_drt("info " + std::string(DRT_SCENES) + "/soft_shadows.gltf");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("area lights  1 (quads: 1, each two triangles sampled as one)\n"),
+              std::string::npos)
+        << r.out;
+}
+
 TEST(Cli, InfoListsTexturesAndSaysOnceThatOcclusionIsNotUsed) {
     // BoxTextured (data URIs only) with an occlusionTexture added: no warning, and drt info
     // lists the texture, its size and user, and the occlusion note.
