@@ -176,6 +176,11 @@ TEST(TexturedImages, NextEventEstimationOfATexturedMaskedEmitterIsUnbiased) {
     m["alphaMode"] = "MASK";
     Scene s = load_doc(doc);
     s.camera = camera_down(glm::vec3(0, 0.9f, 0), 1.6f);
+    // One quad light (render/lights.h): its texture and coverage are looked up on the triangle
+    // and at the barycentrics its map of the unit square names (lights.glsl, quad_barycentrics).
+    const FlatScene flat = flatten(s);
+    ASSERT_EQ(flat.lights.size(), 1u);
+    ASSERT_EQ(flat.lights[0].kind, gpu::LIGHT_QUAD);
     RenderSettings rs = tiny(24, 32, 1);
     double mean[2], se[2];
     for (uint32_t ls : {0u, 1u}) {
