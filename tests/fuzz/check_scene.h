@@ -113,14 +113,28 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
     if (s.spheres.empty() || f.spheres_listed)
         for (size_t k = 0; k < f.prim_index.size(); ++k)
             if (f.prim_index[k] != k) broken("triangles not in leaf order");
-    // Each area light and its primitive name each other.
+    // Each area light and its primitives name each other; a quad's two triangles share the
+    // edge opposite their corners, met the other way round (render/lights.h, QuadPair).
     for (size_t i = 0; i < f.lights.size(); ++i) {
         const gpu::AreaLight& l = f.lights[i];
-        const bool triangle = l.kind == gpu::LIGHT_TRIANGLE;
+        const bool triangle = l.kind != gpu::LIGHT_SPHERE;
         if (l.prim >= (triangle ? f.triangles.size() : f.spheres.size()))
             broken("light's primitive out of range");
         if ((triangle ? f.triangles[l.prim].light : f.spheres[l.prim].light) != i)
             broken("light and primitive disagree");
+        if (l.kind != gpu::LIGHT_QUAD) continue;
+        if (l.partner >= f.triangles.size() || l.partner == l.prim)
+            broken("quad's second triangle out of range");
+        if (f.triangles[l.partner].light != i) broken("quad and its second triangle disagree");
+        const uint32_t c0 = l.corners & 3u, c1 = (l.corners >> 2) & 3u;
+        if (c0 > 2 || c1 > 2 || (l.corners >> 4) != 0) broken("quad's corners");
+        auto vertex = [&](uint32_t t, uint32_t k) {
+            const gpu::Triangle& tri = f.triangles[t];
+            return k == 0 ? tri.p0 : k == 1 ? tri.p1 : tri.p2;
+        };
+        if (vertex(l.prim, (c0 + 1) % 3) != vertex(l.partner, (c1 + 2) % 3) ||
+            vertex(l.prim, (c0 + 2) % 3) != vertex(l.partner, (c1 + 1) % 3))
+            broken("quad's triangles do not share the edge off their corners");
     }
     if (f.nodes.empty()) broken("BVH without a root");
     for (const gpu::TextureInfo& t : f.textures)
