@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
-#include <unordered_map>
 
 namespace drt {
 
@@ -35,25 +34,40 @@ EdgeKey edge_key(const glm::vec3& from, const glm::vec3& to) {
     return k;
 }
 
-struct EdgeHash {
-    size_t operator()(const EdgeKey& k) const {
-        uint64_t h = 1469598103934665603ull; // FNV-1a over the six words
-        for (uint32_t w : k) h = (h ^ w) * 1099511628211ull;
-        return static_cast<size_t>(h);
+// An edge sorts by a hash of its key (integer compares, where the key's would call memcmp),
+// then by triangle; a search compares the keys of the edges with its hash.
+struct Edge {
+    uint64_t hash;
+    uint32_t triangle;
+    EdgeKey key;
+    bool operator<(const Edge& o) const {
+        return hash != o.hash ? hash < o.hash : triangle < o.triangle;
     }
 };
+
+uint64_t edge_hash(const EdgeKey& k) {
+    uint64_t h = 1469598103934665603ull; // FNV-1a over the six words
+    for (uint32_t w : k) h = (h ^ w) * 1099511628211ull;
+    return h;
+}
 
 } // namespace
 
 std::vector<QuadPair> pair_quads(const Scene& scene, const std::vector<uint32_t>& emitters) {
-    // Every emitter's edges; edge k is the one opposite vertex k, from p[k + 1] to p[k + 2].
-    std::unordered_map<EdgeKey, std::vector<uint32_t>, EdgeHash> by_edge;
-    by_edge.reserve(3 * emitters.size());
+    // Every emitter's edges, sorted, so a triangle finds the ones that meet its edge the other
+    // way round by a binary search, in index order (a hash map of lists took 1.6 s for 500k
+    // emitters, five times their BVH's build). Edge k is the one opposite vertex k, from
+    // p[k + 1] to p[k + 2].
+    std::vector<Edge> edges;
+    edges.reserve(3 * emitters.size());
     for (uint32_t i : emitters) {
         const Triangle& t = scene.triangles[i];
-        for (uint32_t k = 0; k < 3; ++k)
-            by_edge[edge_key(t.p[(k + 1) % 3], t.p[(k + 2) % 3])].push_back(i);
+        for (uint32_t k = 0; k < 3; ++k) {
+            const EdgeKey key = edge_key(t.p[(k + 1) % 3], t.p[(k + 2) % 3]);
+            edges.push_back({edge_hash(key), i, key});
+        }
     }
+    std::sort(edges.begin(), edges.end());
     std::vector<QuadPair> pairs;
     std::vector<bool> taken(scene.triangles.size(), false);
     for (uint32_t i : emitters) {
@@ -69,10 +83,13 @@ std::vector<QuadPair> pair_quads(const Scene& scene, const std::vector<uint32_t>
         std::stable_sort(order.begin(), order.end(),
                          [&](uint32_t a, uint32_t b) { return length2(a) > length2(b); });
         for (uint32_t k : order) {
-            auto it = by_edge.find(edge_key(t.p[(k + 2) % 3], t.p[(k + 1) % 3]));
-            if (it == by_edge.end()) continue;
+            const EdgeKey back = edge_key(t.p[(k + 2) % 3], t.p[(k + 1) % 3]);
+            const uint64_t hash = edge_hash(back);
+            auto it = std::lower_bound(edges.begin(), edges.end(), Edge{hash, 0, back});
             uint32_t found = NO_INDEX;
-            for (uint32_t j : it->second) {
+            for (; it != edges.end() && it->hash == hash; ++it) {
+                if (it->key != back) continue;
+                const uint32_t j = it->triangle;
                 const Triangle& u = scene.triangles[j];
                 // One material and one motion: the two emit alike and move together. Equal
                 // areas: the square's two halves then give equal density per area, as one light
