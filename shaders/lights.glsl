@@ -56,12 +56,16 @@ float sphere_pdf(Sphere sp, vec3 p, vec3 q) {
     return cos_l > 0.0 ? d2 / (cos_l * 4.0 * PI * r2) : 0.0;
 }
 
+// The probability that a light sample lands on a given primitive of `light`: its pick, halved
+// for a quad, which places half its samples in each triangle (quad_barycentrics).
+float primitive_pick(AreaLight light) {
+    return HAS_QUAD_LIGHTS && light.kind == LIGHT_QUAD ? 0.5 * light.pick_probability
+                                                       : light.pick_probability;
+}
+
 // pdf that next-event estimation would have chosen point q of primitive `prim` from p.
 float area_light_pdf(uint light, uint prim, vec3 p, vec3 q, float time) {
-    AreaLight l = light_at(light);
-    float pick = l.pick_probability;
-    // A quad places half its samples in each triangle (quad_barycentrics).
-    if (HAS_QUAD_LIGHTS && l.kind == LIGHT_QUAD) pick *= 0.5;
+    float pick = primitive_pick(light_at(light));
     if (!HAS_SPHERE_LIGHTS || prim < globals.num_triangles)
         return pick * triangle_pdf(triangle_at(prim, time), p, q);
     return pick * sphere_pdf(sphere_at(prim - globals.num_triangles, time), p, q);
@@ -105,14 +109,9 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
     u.x = clamp((u.x - lo) / (light.cdf - lo), 0.0, ONE_MINUS_EPSILON);
     ls.prim = light.kind != LIGHT_SPHERE ? light.prim : globals.num_triangles + light.prim;
     if (!HAS_SPHERE_LIGHTS || light.kind != LIGHT_SPHERE) {
-        vec2 b;
-        float half_pick = 1.0;
-        if (HAS_QUAD_LIGHTS && light.kind == LIGHT_QUAD) {
-            b = quad_barycentrics(light, u, ls.prim);
-            half_pick = 0.5;
-        } else {
-            b = uniform_triangle(u);
-        }
+        vec2 b = HAS_QUAD_LIGHTS && light.kind == LIGHT_QUAD
+                     ? quad_barycentrics(light, u, ls.prim)
+                     : uniform_triangle(u);
         Triangle tri = triangle_at(ls.prim, time);
         vec3 q = (1.0 - b.x - b.y) * tri.p0 + b.x * tri.p1 + b.y * tri.p2;
         vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
@@ -130,7 +129,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
         // coverage) evaluated at the point placed (textures.glsl, emissive_texture_at).
         if (HAS_TEXTURES) ls.radiance *= emissive_texture_at(tri.material, ls.prim, b);
         if (HAS_ALPHA) ls.radiance *= emitter_coverage(tri.material, ls.prim, b);
-        ls.pdf = half_pick * light.pick_probability * triangle_pdf(tri, p, q);
+        ls.pdf = primitive_pick(light) * triangle_pdf(tri, p, q);
     } else {
         Sphere sp = sphere_at(light.prim, time);
         Material m = material_at(sp.material);
