@@ -51,8 +51,17 @@ uint64_t edge_hash(const EdgeKey& k) {
     return h;
 }
 
-} // namespace
+// Two emissive triangles sampled as one LIGHT_QUAD: the corner of each is its vertex off the
+// edge they share (first's edge from p[corner + 1] to p[corner + 2], met by second the other
+// way round).
+struct QuadPair {
+    uint32_t first;
+    uint32_t second;
+    uint32_t first_corner;
+    uint32_t second_corner;
+};
 
+// The quads among `emitters` (triangle indices, ascending), as pack_area_lights says.
 std::vector<QuadPair> pair_quads(const Scene& scene, const std::vector<uint32_t>& emitters) {
     // Every emitter's edges, sorted, so a triangle finds the ones that meet its edge the other
     // way round by a binary search, in index order (a hash map of lists took 1.6 s for 500k
@@ -115,6 +124,8 @@ std::vector<QuadPair> pair_quads(const Scene& scene, const std::vector<uint32_t>
     }
     return pairs;
 }
+
+} // namespace
 
 std::vector<gpu::AreaLight> pack_area_lights(const Scene& scene, GeometryTable& geometry) {
     std::vector<gpu::AreaLight> lights;

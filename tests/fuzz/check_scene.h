@@ -114,7 +114,7 @@ inline void check_flat(const Scene& s, const FlatScene& f) {
         for (size_t k = 0; k < f.prim_index.size(); ++k)
             if (f.prim_index[k] != k) broken("triangles not in leaf order");
     // Each area light and its primitives name each other; a quad's two triangles share the
-    // edge opposite their corners, met the other way round (render/lights.h, QuadPair).
+    // edge opposite their corners, met the other way round (render/lights.h, pack_area_lights).
     for (size_t i = 0; i < f.lights.size(); ++i) {
         const gpu::AreaLight& l = f.lights[i];
         const bool triangle = l.kind != gpu::LIGHT_SPHERE;

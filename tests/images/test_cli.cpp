@@ -227,7 +227,7 @@ TEST(Cli, InfoNamesTheSpheresBouncesAreGuidedToward) {
 
 TEST(Cli, InfoSaysWhichAreaLightsAreQuads) {
     // tools/make_scenes.py writes soft_shadows' light as one quad of two triangles (render/
-    // lights.h, pair_quads).
+    // lights.h, pack_area_lights).
     CliRun r = run_drt("info " + std::string(DRT_SCENES) + "/soft_shadows.gltf");
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("area lights  1 (quads: 1, each two triangles sampled as one)\n"),
