@@ -103,6 +103,13 @@ bool intersect_sphere(vec3 org, vec3 dir, vec3 centre, float radius, float t_min
 // Ray Traversal", JCGT 2013) so that rounding never culls a box whose contents the watertight
 // triangle test would hit, e.g. a ray through the shared edge of two leaves' triangles.
 // inv_dir has no zero-division NaNs (see safe_inverse). Returns the entry t, or BOX_MISSED.
+// The interval must be open at its far end: a ray that leaves exactly through a face (t_far
+// 0) has nothing of the box ahead of it. That is every ray leaving a flat surface in a plane
+// x, y or z = 0, such as a floor at y = 0: its origin is not moved (the rounding bound of a
+// coordinate 0 is 0, integrate.glsl offset_ray), so it lies on the face of every flat box of
+// the floor around it, and a closed interval would walk it down the floor's subtree to its
+// own leaf. Equality elsewhere is a box entered exactly at t_max, whose contents cannot be
+// nearer than t_max either.
 // Written with selects rather than min/max: no operand can be NaN here, but the compiler cannot
 // know, and lavapipe's NaN-correct float min/max cost a compare and a blend each on top.
 float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
@@ -117,7 +124,7 @@ float intersect_box(vec3 org, vec3 inv_dir, vec3 lo, vec3 hi, float t_max) {
     float t_far = tf.x < tf.y ? tf.x : tf.y;
     t_far = (t_far < tf.z ? t_far : tf.z) * 1.0000004;
     t_far = t_far < t_max ? t_far : t_max;
-    return t_near <= t_far ? t_near : BOX_MISSED;
+    return t_near < t_far ? t_near : BOX_MISSED;
 }
 
 // 1/d with zero components replaced by a huge finite value of the right sign, so that

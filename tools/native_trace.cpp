@@ -47,13 +47,13 @@ Ray make_ray(vec3 o, vec3 d) {
     return r;
 }
 
-// Entry t of the box, or a miss (> t_max).
+// Entry t of the box, or a miss (> t_max); open at the far end, as intersect.glsl's.
 float box_entry(const Ray& r, const drt::gpu::BvhNode& n, float t_max) {
     vec3 t0 = (n.lo - r.o) * r.inv, t1 = (n.hi - r.o) * r.inv;
     vec3 tn = glm::min(t0, t1), tf = glm::max(t0, t1);
     float near = std::max(std::max(tn.x, tn.y), std::max(tn.z, 0.0f));
     float far = std::min(std::min(tf.x, tf.y), tf.z) * 1.0000004f;
-    return near <= std::min(far, t_max) ? near : 1e30f;
+    return near < std::min(far, t_max) ? near : 1e30f;
 }
 
 bool triangle(const Ray& r, const drt::gpu::Triangle& tri, float t_max, float& t) {

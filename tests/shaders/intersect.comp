@@ -22,6 +22,10 @@ void main() {
         RayShear sh = make_shear(c.dir.xyz);
         if (intersect_triangle(c.origin.xyz, sh, c.p0.xyz, c.p1.xyz, c.p2.xyz, c.t_min, c.t_max, t, b))
             r = IntersectResult(1u, t, b.x, b.y);
+    } else if (c.kind == CASE_BOX) {
+        // t: the entry t; hit: whether the slab test enters the box before t_max.
+        t = intersect_box(c.origin.xyz, safe_inverse(c.dir.xyz), c.p0.xyz, c.p1.xyz, c.t_max);
+        if (t != BOX_MISSED) r = IntersectResult(1u, t, 0.0, 0.0);
     } else {
         if (intersect_sphere(c.origin.xyz, c.dir.xyz, c.p0.xyz, c.p0.w, c.t_min, c.t_max, false,
                              t))

@@ -1,5 +1,5 @@
 // Shader unit tests of shaders/intersect.glsl against double-precision C++ references:
-// random ray-triangle and ray-sphere cases (hit agreement, t, barycentrics), and
+// random ray-triangle, ray-sphere and ray-box cases (hit agreement, t, barycentrics), and
 // watertightness of the triangle test (a closed mesh is never missed from inside; rays aimed
 // exactly at shared edges and vertices never slip through).
 #include "harness.h"
@@ -165,6 +165,120 @@ TEST(ShaderIntersect, SpheresMatchDoublePrecision) {
     }
     EXPECT_GT(checked, 9000);
     EXPECT_EQ(inside + far + grazing, 3 * n / 4);
+}
+
+// The slab test in double on the float inputs: the interval of t in [0, t_max] inside the
+// box (lo > hi when it is empty), and how far from empty it is relative to its size.
+struct RefSlab {
+    double lo = 0, hi = 0;
+};
+
+RefSlab ref_box(dvec3 o, dvec3 d, dvec3 box_lo, dvec3 box_hi, double t_max) {
+    RefSlab r{0.0, t_max};
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            if (o[a] < box_lo[a] || o[a] > box_hi[a]) return {1, 0};
+            continue;
+        }
+        double t0 = (box_lo[a] - o[a]) / d[a], t1 = (box_hi[a] - o[a]) / d[a];
+        r.lo = std::max(r.lo, std::min(t0, t1));
+        r.hi = std::min(r.hi, std::max(t0, t1));
+    }
+    return r;
+}
+
+std::vector<gpu::IntersectResult> run_boxes(const std::vector<gpu::IntersectCase>& cases) {
+    return run_cases<gpu::IntersectResult>(DRT_SPIRV(intersect_spv), cases, cases.size());
+}
+
+gpu::IntersectCase box_case(glm::vec3 o, glm::vec3 d, glm::vec3 lo, glm::vec3 hi, float t_max) {
+    return {glm::vec4(o, 0), glm::vec4(d, 0), glm::vec4(lo, 0), glm::vec4(hi, 0), glm::vec4(0),
+            gpu::CASE_BOX, 0.0f, t_max, 0};
+}
+
+TEST(ShaderIntersect, BoxesMatchDoublePrecisionAndAreNeverCulledWhereTheyAreCrossed) {
+    // Random boxes, a third of them flat in one axis (a floor's leaves), and rays from inside,
+    // from outside and from a point of a face, against the slab test in double: a box the ray
+    // crosses for a stretch of t must be entered (at the right t), one it passes by a margin
+    // must be missed.
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    const int n = 20000;
+    std::vector<gpu::IntersectCase> cases(n);
+    std::vector<RefSlab> ref(n);
+    for (int i = 0; i < n; ++i) {
+        glm::vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+        glm::vec3 lo = glm::min(a, b), hi = glm::max(a, b);
+        if (i % 3 == 0) hi[i % 9 / 3] = lo[i % 9 / 3]; // flat in x, y or z
+        glm::vec3 o = 2.0f * glm::vec3(u(rng), u(rng), u(rng));
+        if (i % 4 == 1) o = glm::mix(lo, hi, glm::vec3(unit(rng), unit(rng), unit(rng)));
+        if (i % 4 == 2) { // on a face (for a flat box: in its plane)
+            o = glm::mix(lo, hi, glm::vec3(unit(rng), unit(rng), unit(rng)));
+            int axis = i % 12 / 4;
+            o[axis] = (i % 8 < 4) ? lo[axis] : hi[axis];
+        }
+        glm::vec3 d = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        if (i % 4 == 3) { // aimed at a point well inside (for a flat box, one it crosses)
+            glm::vec3 f(0.05f + 0.9f * unit(rng), 0.05f + 0.9f * unit(rng), 0.05f + 0.9f * unit(rng));
+            d = glm::normalize(glm::mix(lo, hi, f) - o);
+        }
+        float t_max = (i % 5 == 0) ? 1.5f : 1e30f;
+        cases[i] = box_case(o, d, lo, hi, t_max);
+        ref[i] = ref_box(o, d, lo, hi, t_max);
+    }
+    auto res = run_boxes(cases);
+    int crossed = 0, passed = 0, flat_crossed = 0;
+    for (int i = 0; i < n; ++i) {
+        double scale = std::max(1.0, std::abs(ref[i].lo));
+        double length = ref[i].hi - ref[i].lo;
+        if (length > 1e-5 * scale) {
+            ++crossed;
+            ASSERT_TRUE(res[i].hit) << "case " << i << ": a box the ray crosses was culled";
+            EXPECT_NEAR(res[i].t, ref[i].lo, 1e-5 * scale) << "case " << i;
+        } else if (length < -1e-5 * scale) {
+            ++passed;
+            ASSERT_FALSE(res[i].hit) << "case " << i << ": a box the ray passes was entered";
+        }
+        // A flat box is crossed at one t: its interval has length 0 in double; the float test
+        // must still enter it when that t is ahead of the origin (t_far is widened for this).
+        if (i % 3 == 0 && i % 4 == 3 && ref[i].lo > 1e-3 && ref[i].lo < cases[i].t_max - 1e-3) {
+            ++flat_crossed;
+            EXPECT_TRUE(res[i].hit) << "case " << i << ": a flat box crossed ahead was culled";
+        }
+    }
+    EXPECT_GT(crossed, 3000);
+    EXPECT_GT(passed, 5000);
+    EXPECT_GT(flat_crossed, 300);
+}
+
+TEST(ShaderIntersect, ARayLeavingAFlatBoxFromItsPlaneMissesIt) {
+    // A floor's leaf at y = 0. A ray leaving the floor there keeps its origin in the plane
+    // (offset_ray: a coordinate 0 has no rounding error to offset by), so it leaves the flat
+    // box at t = 0: nothing of the box lies ahead, and the test must say so, or every such ray
+    // walks the floor's subtree down to its own leaf (the race's checker: 19 % of the time).
+    const glm::vec3 lo(-1, 0, -1), hi(1, 0, 1);
+    const glm::vec3 on(0.3f, 0.0f, 0.2f);
+    const glm::vec3 up = glm::normalize(glm::vec3(0.3f, 0.8f, 0.1f));
+    std::vector<gpu::IntersectCase> cases = {
+        box_case(on, up, lo, hi, 1e30f),                         // 0: leaves upwards
+        box_case(on, -up, lo, hi, 1e30f),                        // 1: leaves downwards
+        box_case(on + up, -up, lo, hi, 1e30f),                   // 2: comes down onto it: t 1
+        box_case(on, up, glm::vec3(-1), glm::vec3(1, 0, 1), 5), // 3: a box below, left upwards
+        box_case(on, -up, glm::vec3(-1), glm::vec3(1, 0, 1), 5), // 4: ... entered downwards: t 0
+        box_case(on + glm::vec3(0, 2, 0), glm::vec3(0, -1, 0), lo, glm::vec3(1), 1.0f),
+        box_case(on + glm::vec3(0, 2, 0), glm::vec3(0, -1, 0), lo, glm::vec3(1), 1.01f),
+    };
+    auto res = run_boxes(cases);
+    EXPECT_FALSE(res[0].hit);
+    EXPECT_FALSE(res[1].hit);
+    ASSERT_TRUE(res[2].hit);
+    EXPECT_NEAR(res[2].t, 1.0, 1e-6);
+    EXPECT_FALSE(res[3].hit);
+    ASSERT_TRUE(res[4].hit);
+    EXPECT_EQ(res[4].t, 0.0f);
+    EXPECT_FALSE(res[5].hit) << "entered at " << res[5].t << ", which is t_max"; // 5, 6: a box
+    ASSERT_TRUE(res[6].hit);                      // entered at t 1, with t_max 1 and 1.01
+    EXPECT_EQ(res[6].t, 1.0f);
 }
 
 TEST(ShaderIntersect, ClosedMeshIsNeverMissedFromInside) {

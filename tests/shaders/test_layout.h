@@ -26,11 +26,12 @@ struct FilmResult {
 // intersect.comp: one ray against one primitive.
 DRT_CONST uint CASE_TRIANGLE = 0;
 DRT_CONST uint CASE_SPHERE = 1;
+DRT_CONST uint CASE_BOX = 2;
 struct IntersectCase {
     vec4 origin;
     vec4 dir;
-    vec4 p0; // triangle vertex 0, or sphere centre (xyz) and radius (w)
-    vec4 p1;
+    vec4 p0; // triangle vertex 0, sphere centre (xyz) and radius (w), or a box's lo
+    vec4 p1; // triangle vertex 1, or a box's hi
     vec4 p2;
     uint kind;
     float t_min;
