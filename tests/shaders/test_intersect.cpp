@@ -168,7 +168,7 @@ TEST(ShaderIntersect, SpheresMatchDoublePrecision) {
 }
 
 // The slab test in double on the float inputs: the interval of t in [0, t_max] inside the
-// box (lo > hi when it is empty), and how far from empty it is relative to its size.
+// box (lo > hi when it is empty).
 struct RefSlab {
     double lo = 0, hi = 0;
 };
@@ -219,8 +219,8 @@ TEST(ShaderIntersect, BoxesMatchDoublePrecisionAndAreNeverCulledWhereTheyAreCros
         }
         glm::vec3 d = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
         if (i % 4 == 3) { // aimed at a point well inside (for a flat box, one it crosses)
-            glm::vec3 f(0.05f + 0.9f * unit(rng), 0.05f + 0.9f * unit(rng), 0.05f + 0.9f * unit(rng));
-            d = glm::normalize(glm::mix(lo, hi, f) - o);
+            glm::vec3 f(unit(rng), unit(rng), unit(rng));
+            d = glm::normalize(glm::mix(lo, hi, 0.05f + 0.9f * f) - o);
         }
         float t_max = (i % 5 == 0) ? 1.5f : 1e30f;
         cases[i] = box_case(o, d, lo, hi, t_max);
@@ -255,7 +255,7 @@ TEST(ShaderIntersect, ARayLeavingAFlatBoxFromItsPlaneMissesIt) {
     // A floor's leaf at y = 0. A ray leaving the floor there keeps its origin in the plane
     // (offset_ray: a coordinate 0 has no rounding error to offset by), so it leaves the flat
     // box at t = 0: nothing of the box lies ahead, and the test must say so, or every such ray
-    // walks the floor's subtree down to its own leaf (the race's checker: 19 % of the time).
+    // walks the floor's subtree down to its own leaf (a fifth of the race's checker's time).
     const glm::vec3 lo(-1, 0, -1), hi(1, 0, 1);
     const glm::vec3 on(0.3f, 0.0f, 0.2f);
     const glm::vec3 up = glm::normalize(glm::vec3(0.3f, 0.8f, 0.1f));
@@ -265,6 +265,7 @@ TEST(ShaderIntersect, ARayLeavingAFlatBoxFromItsPlaneMissesIt) {
         box_case(on + up, -up, lo, hi, 1e30f),                   // 2: comes down onto it: t 1
         box_case(on, up, glm::vec3(-1), glm::vec3(1, 0, 1), 5), // 3: a box below, left upwards
         box_case(on, -up, glm::vec3(-1), glm::vec3(1, 0, 1), 5), // 4: ... entered downwards: t 0
+        // 5, 6: a box entered from above at t 1, with t_max 1 and then 1.01.
         box_case(on + glm::vec3(0, 2, 0), glm::vec3(0, -1, 0), lo, glm::vec3(1), 1.0f),
         box_case(on + glm::vec3(0, 2, 0), glm::vec3(0, -1, 0), lo, glm::vec3(1), 1.01f),
     };
@@ -276,8 +277,8 @@ TEST(ShaderIntersect, ARayLeavingAFlatBoxFromItsPlaneMissesIt) {
     EXPECT_FALSE(res[3].hit);
     ASSERT_TRUE(res[4].hit);
     EXPECT_EQ(res[4].t, 0.0f);
-    EXPECT_FALSE(res[5].hit) << "entered at " << res[5].t << ", which is t_max"; // 5, 6: a box
-    ASSERT_TRUE(res[6].hit);                      // entered at t 1, with t_max 1 and 1.01
+    EXPECT_FALSE(res[5].hit) << "entered at " << res[5].t << ", which is t_max";
+    ASSERT_TRUE(res[6].hit);
     EXPECT_EQ(res[6].t, 1.0f);
 }
 
