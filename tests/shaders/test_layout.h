@@ -49,6 +49,7 @@ struct IntersectResult {
 struct TraverseCase {
     vec4 origin; // w: t_max
     vec4 dir;
+    uvec4 leaving; // x: 1 + the primitive the ray leaves (bvh.glsl's `from`), 0 for none
 };
 struct TraverseResult {
     uint bvh_prim; // NONE on a miss

@@ -6,6 +6,7 @@
 
 #include "traverse_spv.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 
@@ -112,6 +113,75 @@ TEST(ShaderTraverse, SpheresAloneInTheTreeMatchBruteForce) {
     Scene scene = random_scene(0, 80, 9);
     ASSERT_FALSE(flatten(scene).spheres_listed);
     check_against_brute_force(scene, 10);
+}
+
+// Rays that leave a floor in the plane y = 0 keep their origins in it (integrate.glsl
+// offset_ray: a coordinate 0 has no rounding error to offset by), on the faces of the floor's
+// flat boxes, which the box test then leaves (intersect.glsl): the same hits as brute force,
+// for rays leaving the floor up and down, past blockers above and below it, and for rays from
+// above that come down onto it (flat boxes crossed at t > 0, which the widened far end keeps).
+TEST(ShaderTraverse, RaysLeavingAFloorAtZeroMatchBruteForce) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    const int n = 12; // a 12 x 12 checker of cells 0.5 wide, two triangles each
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            auto p = [&](int di, int dj) {
+                return glm::vec3(-3.0f + 0.5f * float(i + di), 0.0f, -3.0f + 0.5f * float(j + dj));
+            };
+            Triangle a, b;
+            a.p[0] = p(0, 1), a.p[1] = p(1, 1), a.p[2] = p(1, 0);
+            b.p[0] = p(0, 1), b.p[1] = p(1, 0), b.p[2] = p(0, 0);
+            scene.triangles.push_back(a);
+            scene.triangles.push_back(b);
+        }
+    Scene blockers = random_scene(300, 0, 21);
+    for (Triangle& t : blockers.triangles) // above the floor, and some below it
+        for (glm::vec3& p : t.p) p = glm::vec3(3.0f * p.x, 1.2f * p.y + 0.3f, 3.0f * p.z);
+    scene.triangles.insert(scene.triangles.end(), blockers.triangles.begin(),
+                           blockers.triangles.end());
+    FlatScene flat = flatten(scene);
+    ASSERT_FALSE(flat.triangles_listed);
+    std::vector<uint32_t> floor; // the floor's triangles as flatten() numbered them
+    for (uint32_t k = 0; k < flat.triangles.size(); ++k) {
+        const auto& t = flat.triangles[k];
+        if (t.p0.y == 0.0f && t.p1.y == 0.0f && t.p2.y == 0.0f) floor.push_back(k);
+    }
+    ASSERT_EQ(floor.size(), size_t(2 * n * n));
+
+    std::mt19937 rng(22);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    const int rays = 20000;
+    std::vector<gpu::TraverseCase> cases(rays);
+    for (int i = 0; i < rays; ++i) {
+        glm::vec3 d = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        float t_max = i % 4 == 0 ? 1.0f : 1e30f;
+        if (i % 5 == 4) { // from above, down onto the floor
+            glm::vec3 o(2.5f * u(rng), 0.05f + 2.0f * unit(rng), 2.5f * u(rng));
+            glm::vec3 target(2.9f * u(rng), 0.0f, 2.9f * u(rng));
+            cases[i] = {glm::vec4(o, t_max), glm::vec4(glm::normalize(target - o), 0),
+                        glm::uvec4(0)};
+            continue;
+        }
+        uint32_t k = floor[rng() % floor.size()];
+        const auto& t = flat.triangles[k];
+        float a = unit(rng), b = unit(rng) * (1.0f - a);
+        glm::vec3 o = t.p0 + a * (t.p1 - t.p0) + b * (t.p2 - t.p0); // y is exactly 0
+        cases[i] = {glm::vec4(o, t_max), glm::vec4(d, 0), glm::uvec4(k + 1, 0, 0, 0)};
+    }
+    auto res = run_cases<gpu::TraverseResult>(DRT_SPIRV(traverse_spv), cases, rays, &flat);
+    int hits = 0, floor_hits = 0;
+    for (int i = 0; i < rays; ++i) {
+        ASSERT_EQ(res[i].bvh_prim, res[i].brute_prim) << "ray " << i;
+        ASSERT_EQ(res[i].bvh_t, res[i].brute_t) << "ray " << i;
+        ASSERT_EQ(res[i].occluded, res[i].brute_prim != gpu::NONE ? 1u : 0u) << "ray " << i;
+        hits += res[i].bvh_prim != gpu::NONE;
+        floor_hits += res[i].bvh_prim != gpu::NONE &&
+                      std::find(floor.begin(), floor.end(), res[i].bvh_prim) != floor.end();
+    }
+    EXPECT_GT(hits, rays / 10);
+    EXPECT_LT(hits, rays);
+    EXPECT_GT(floor_hits, rays / 10); // most rays from above reach the floor
 }
 
 TEST(ShaderTraverse, EmptySceneIsAlwaysMissed) {
