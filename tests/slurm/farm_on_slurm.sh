@@ -145,12 +145,14 @@ timeout 60 sh -c 'until sinfo -h -o %t 2>/dev/null | grep -qx idle; do sleep 0.5
 }
 say "cluster up (ports $ctld_port, $slurmd_port)"
 
-# The render: 4 pieces of 128 samples, each about a second on lavapipe (3 s unsplit): long
-# enough that piece 2 is still rendering when the script sees its first checkpoint (passes
-# aim at the 0.2 s checkpoint interval), on an idle machine as on a loaded one.
+# The render: 4 pieces of 512 samples, each about two seconds on lavapipe (7 s unsplit, on the
+# kernel of 2026-12-21): long enough that piece 2 is still rendering when the script sees its
+# first checkpoint (passes aim at the 0.2 s checkpoint interval) and kills it, on an idle
+# machine as on a loaded one. At 128 samples a piece the kernel had grown fast enough that,
+# under ctest -j2, piece 2 once finished between its checkpoint and the kill.
 scene="$SRC/scenes/default.gltf"
 opts=(--width 96 --height 64 --max-bounces 3 --seed 5)
-spp=512
+spp=2048
 "$DRT" render "$scene" "${opts[@]}" --spp $spp --out "$T/out/unsplit.exr"
 say "unsplit render done"
 
