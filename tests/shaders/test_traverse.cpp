@@ -181,7 +181,7 @@ TEST(ShaderTraverse, RaysLeavingAFloorAtZeroMatchBruteForce) {
     }
     EXPECT_GT(hits, rays / 10);
     EXPECT_LT(hits, rays);
-    EXPECT_GT(floor_hits, rays / 10); // most rays from above reach the floor
+    EXPECT_GT(floor_hits, rays / 10); // of the fifth that come from above, more than half
 }
 
 TEST(ShaderTraverse, EmptySceneIsAlwaysMissed) {
