@@ -1,5 +1,6 @@
-// bvh.glsl — stack-based traversal of the BVH that host/bvh.cpp builds (node layout in
-// layout.h): closest hit for paths, any hit for shadow rays. Both children of an inner node
+// bvh.glsl — stack-based traversal of the BVH that host/render/bvh.cpp builds (node layout in
+// layout.h): closest hit for paths, any hit for shadow rays, a lane's two rays of each kind in
+// one call where the path tracer pairs them (trace_pair). Both children of an inner node
 // are tested and the nearer visited first; the farther waits on the stack only if its box is
 // hit before the current closest t. A few spheres (FEATURE_SPHERE_LIST) stay out of the tree and
 // are tested one by one before it: a leaf that may hold either kind runs both tests on lavapipe.
@@ -25,13 +26,12 @@ struct Hit {
 // whose material has an alpha mode is tested for a hole at the hit (HAS_ALPHA). `to` is
 // the light a shadow ray aims at (NONE otherwise): it cannot hide its own sampled point, and
 // far from the origin the rounded end of the ray may lie just past it.
-bool intersect_triangle_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
+bool intersect_triangle_prim(Ray ray, RayShear sh, uint prim, Triangle tri, uint from, uint to,
                              inout Hit hit) {
     if (prim == to || prim == from) return false;
-    Triangle tri = triangle_at(prim, ray.time);
     vec2 bary;
     float t;
-    if (!intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, t_min, hit.t, t, bary))
+    if (!intersect_triangle(ray.origin, sh, tri.p0, tri.p1, tri.p2, 0.0, hit.t, t, bary))
         return false;
     // MASK and BLEND triangles may let the ray through here (textures.glsl).
     if (HAS_ALPHA && alpha_hole(tri.material, prim, bary, ray.origin, ray.dir)) return false;
@@ -41,13 +41,12 @@ bool intersect_triangle_prim(Ray ray, RayShear sh, uint prim, float t_min, uint 
     return true;
 }
 
-bool intersect_sphere_prim(Ray ray, uint prim, float t_min, uint from, uint to, inout Hit hit) {
+bool intersect_sphere_prim(Ray ray, uint prim, Sphere s, uint from, uint to, inout Hit hit) {
     if (prim == to) return false;
-    Sphere s = sphere_at(prim - globals.num_triangles, ray.time);
     bool leaving = prim == from;
     if (leaving && dot(ray.dir, ray.origin - s.center) >= 0.0) return false; // outwards
     float t;
-    if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t_min, hit.t, leaving, t))
+    if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, 0.0, hit.t, leaving, t))
         return false;
     hit.t = t;
     hit.prim = prim;
@@ -56,55 +55,32 @@ bool intersect_sphere_prim(Ray ray, uint prim, float t_min, uint from, uint to, 
 }
 
 // Any primitive, of the kind its id says.
-bool intersect_prim(Ray ray, RayShear sh, uint prim, float t_min, uint from, uint to,
-                    inout Hit hit) {
+bool intersect_prim(Ray ray, RayShear sh, uint prim, uint from, uint to, inout Hit hit) {
     if (!HAS_SPHERES || (HAS_TRIANGLES && prim < globals.num_triangles))
-        return intersect_triangle_prim(ray, sh, prim, t_min, from, to, hit);
-    return intersect_sphere_prim(ray, prim, t_min, from, to, hit);
+        return intersect_triangle_prim(ray, sh, prim, triangle_at(prim, ray.time), from, to, hit);
+    return intersect_sphere_prim(ray, prim, sphere_at(prim - globals.num_triangles, ray.time),
+                                 from, to, hit);
 }
 
 // A node as traversal carries it: left_first and count packed in one uint (layout.h,
 // NODE_REF_*), known from its parent's fetch, so visiting a node costs no fetch of its own.
 uint node_ref(BvhNode n) { return (n.left_first << NODE_REF_COUNT_BITS) | n.count; }
 
-// Nearest hit in (t_min, t_max); or, with any_hit, whether anything lies there at all.
-bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint to, out Hit hit) {
-    hit.t = t_max;
-    hit.prim = NONE;
-    hit.bary = vec2(0.0);
-    RayShear sh = make_shear(ray.dir);
-    if (SPHERE_LIST) {
-        // A few spheres, tested one after the other outside the tree: every lane tests the
-        // same sphere at once, and the tree's leaves test triangles alone (on lavapipe a mixed
-        // leaf runs the triangle and the sphere test for every primitive).
-        uint j = 0u;
-        if (globals.num_spheres > 0u) do {
-            if (intersect_sphere_prim(ray, globals.num_triangles + j, t_min, from, to, hit) &&
-                any_hit)
-                return true;
-        } while (++j < globals.num_spheres);
-    }
-    if (TRIANGLE_LIST) {
-        // A few triangles, one by one as well (beside listed spheres or none): no tree.
-        uint k = 0u;
-        if (globals.num_triangles > 0u) do {
-            if (intersect_triangle_prim(ray, sh, k, t_min, from, to, hit) && any_hit)
-                return true;
-        } while (++k < globals.num_triangles);
-        return hit.prim != NONE;
-    }
-    if (SPHERE_LIST) {
-        // No tree (the spheres were all; with DRT_ALL_FEATURES the triangle code stays in).
-        if (!HAS_TRIANGLES || globals.num_triangles == 0u) return hit.prim != NONE;
-    } else if (globals.num_triangles + globals.num_spheres == 0u) {
-        // The empty tree's root has an inverted box, which the slab test would take for an
-        // infinite one: nothing to hit.
-        return false;
-    }
+// A ray to trace: it may hit what lies in (0, t_max) but `from`, the primitive it leaves (NONE:
+// the camera), and `to`, the light a shadow ray aims at (NONE otherwise).
+struct TraceRay {
+    Ray ray;
+    float t_max;
+    uint from;
+    uint to;
+};
+
+// The nearest hit in the tree before hit.t, into hit; or, with any_hit, whether the tree holds
+// anything before it at all. `root` is node 0, fetched once for the lane's rays.
+bool walk_tree(Ray ray, RayShear sh, uint from, uint to, bool any_hit, BvhNode root,
+               inout Hit hit) {
     vec3 inv_dir = safe_inverse(ray.dir);
-    BvhNode root = node_at(0u);
-    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, hit.t) == BOX_MISSED)
-        return hit.prim != NONE; // a listed sphere may be the hit
+    if (intersect_box(ray.origin, inv_dir, root.lo, root.hi, hit.t) == BOX_MISSED) return false;
 
     // "While-while" (Aila & Laine 2009): descend through inner nodes until the ray stands at a
     // leaf, then test the leaf. On SIMD hardware and on lavapipe, whose lanes run both sides of
@@ -147,12 +123,13 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
                 // With the spheres listed, or none, the tree holds triangles alone, numbered
                 // in leaf order (host/render/flatten.cpp): no index to read.
                 uint prim = TREE_OF_TRIANGLES ? first + i : prim_at(first + i);
-                if ((SPHERE_LIST ? intersect_triangle_prim(ray, sh, prim, t_min, from, to, hit)
-                                 : intersect_prim(ray, sh, prim, t_min, from, to, hit)) &&
+                if ((SPHERE_LIST ? intersect_triangle_prim(ray, sh, prim,
+                                                           triangle_at(prim, ray.time), from, to,
+                                                           hit)
+                                 : intersect_prim(ray, sh, prim, from, to, hit)) &&
                     any_hit)
                     return true;
-                ++i;
-            } while (i < count);
+            } while (++i < count);
         }
         ref = sp > 0u ? stack[max(sp, 1u) - 1u] : 0u;
         sp = max(sp, 1u) - 1u;
@@ -160,15 +137,75 @@ bool traverse(Ray ray, float t_min, float t_max, bool any_hit, uint from, uint t
     return hit.prim != NONE;
 }
 
-// Nearest hit of a ray leaving primitive `from` (NONE: from the camera).
-bool trace_closest(Ray ray, float t_min, float t_max, uint from, out Hit hit) {
-    return traverse(ray, t_min, t_max, false, from, NONE, hit);
+// A lane's shadow ray (any hit: `blocked`) and its path's next ray (nearest hit: `hit`), each
+// optional (`shadow`, `path`). A path vertex's shadow ray and the ray to its next vertex are
+// both known once it is shaded, and the few primitives listed outside the tree (SPHERE_LIST,
+// TRIANGLE_LIST) are read once for the two rays. Through the tree each kind of ray goes on
+// its own, the subgroup's shadow rays first: run through one loop, a lane's second ray started
+// as soon as its first was done, but then waited on the other lanes' leaves, and the loop cost
+// more than it saved (README "Tried and dropped").
+void trace_pair(bool shadow, TraceRay sr, bool path, TraceRay pr, out bool blocked,
+                out Hit hit) {
+    blocked = false;
+    hit = Hit(pr.t_max, NONE, vec2(0.0));
+    Hit shadow_hit = Hit(sr.t_max, NONE, vec2(0.0));
+    RayShear s_shear = make_shear(sr.ray.dir);
+    RayShear p_shear = make_shear(pr.ray.dir);
+    // Both rays of a lane belong to one path, so to one time: one fetch serves the two tests.
+    float time = path ? pr.ray.time : sr.ray.time;
+    if (SPHERE_LIST) {
+        // A few spheres, tested one after the other outside the tree: every lane tests the
+        // same sphere at once, and the tree's leaves test triangles alone (on lavapipe a mixed
+        // leaf runs the triangle and the sphere test for every primitive).
+        uint j = 0u;
+        if (globals.num_spheres > 0u) do {
+            uint prim = globals.num_triangles + j;
+            Sphere sph = sphere_at(j, time);
+            if (shadow && !blocked)
+                blocked = intersect_sphere_prim(sr.ray, prim, sph, sr.from, sr.to, shadow_hit);
+            if (path) intersect_sphere_prim(pr.ray, prim, sph, pr.from, pr.to, hit);
+        } while (++j < globals.num_spheres);
+    }
+    if (TRIANGLE_LIST) {
+        // A few triangles, one by one as well (beside listed spheres or none): no tree.
+        uint k = 0u;
+        if (globals.num_triangles > 0u) do {
+            Triangle tri = triangle_at(k, time);
+            if (shadow && !blocked)
+                blocked = intersect_triangle_prim(sr.ray, s_shear, k, tri, sr.from, sr.to,
+                                                  shadow_hit);
+            if (path) intersect_triangle_prim(pr.ray, p_shear, k, tri, pr.from, pr.to, hit);
+        } while (++k < globals.num_triangles);
+        return;
+    }
+    if (SPHERE_LIST) {
+        // No tree (the spheres were all; with DRT_ALL_FEATURES the triangle code stays in).
+        if (!HAS_TRIANGLES || globals.num_triangles == 0u) return;
+    } else if (globals.num_triangles + globals.num_spheres == 0u) {
+        // The empty tree's root has an inverted box, which the slab test would take for an
+        // infinite one: nothing to hit.
+        return;
+    }
+    BvhNode root = node_at(0u);
+    if (shadow && !blocked)
+        blocked = walk_tree(sr.ray, s_shear, sr.from, sr.to, true, root, shadow_hit);
+    if (path) walk_tree(pr.ray, p_shear, pr.from, pr.to, false, root, hit);
 }
 
-// Whether anything but `to` lies along the ray in (t_min, t_max), for a ray leaving `from`.
-bool occluded(Ray ray, float t_min, float t_max, uint from, uint to) {
+// Nearest hit in (0, t_max) of a ray leaving primitive `from` (NONE: from the camera).
+bool trace_closest(Ray ray, float t_max, uint from, out Hit hit) {
+    bool blocked;
+    trace_pair(false, TraceRay(ray, 0.0, NONE, NONE), true, TraceRay(ray, t_max, from, NONE),
+               blocked, hit);
+    return hit.prim != NONE;
+}
+
+// Whether anything but `to` lies along the ray in (0, t_max), for a ray leaving `from`.
+bool occluded(TraceRay r) {
+    bool blocked;
     Hit hit;
-    return traverse(ray, t_min, t_max, true, from, to, hit);
+    trace_pair(true, r, false, r, blocked, hit);
+    return blocked;
 }
 
 #endif

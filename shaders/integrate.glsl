@@ -68,21 +68,35 @@ float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
 // short of it. Aiming from the ray's real origin matters: the offset grows with |p| (far from
 // the origin it is a good fraction of a unit), and a ray from there that kept p's distance
 // would reach the light's own surface and call it an occluder. dist FAR: a direction only.
-bool shadowed(vec3 origin, vec3 p, LightSample ls, float time, uint from) {
-    // One call of the traversal for both cases: on lavapipe every call site runs its loops.
-    vec3 dir = ls.dir;
-    float t_max = FAR;
-    uint to = NONE;
+// False when the light's point is the origin itself: nothing can lie between them.
+bool shadow_ray(vec3 origin, vec3 p, LightSample ls, float time, uint from, out TraceRay r) {
+    r = TraceRay(Ray(origin, ls.dir, time), FAR, from, NONE);
     if (ls.dist < FAR) {
         vec3 v = (p + ls.dir * ls.dist) - origin;
         float d = length(v);
         if (!(d > 0.0)) return false;
-        dir = v / d;
-        t_max = d * (1.0 - 1e-4);
-        to = ls.prim;
+        r.ray.dir = v / d;
+        r.t_max = d * (1.0 - 1e-4);
+        r.to = ls.prim;
     }
-    return occluded(Ray(origin, dir, time), 0.0, t_max, from, to);
+    return true;
 }
+
+// A shadow ray whose verdict comes later: traced with the path's next ray (trace_pair), its
+// light `L` (the path's throughput included) added to the path if nothing blocks it.
+struct PendingShadow {
+    TraceRay r;
+    vec3 L;
+    bool pending;
+};
+
+// Where the scene has no tree (its primitives all listed: bvh.glsl) and a vertex takes one
+// light sample (FEATURE_SHADOW_PAIRS, host/render/features.cpp), its shadow ray waits and is
+// traced with the path's next ray (trace_pair): the two rays then read each listed primitive
+// once, in one loop. With a tree, or more light samples a vertex, shadow rays are traced at
+// once: paired through a tree they cost as much, and a second place that traces costs every
+// vertex its masked pass (README "Speed").
+const bool PAIR_SHADOWS = (FEATURES & FEATURE_SHADOW_PAIRS) != 0u && LIGHT_SAMPLES == 1u;
 
 struct SurfaceHit {
     vec3 p;        // position, recomputed from the primitive for precision
@@ -169,7 +183,7 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // `guide`, while f cos stays albedo cos / pi.
 vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, vec3 mirror,
                   float roughness, GuideCones guide, float time, uint from, inout Sampler s,
-                  inout uint rays) {
+                  inout uint rays, inout PendingShadow later) {
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
@@ -202,8 +216,15 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
                                     : max3(ls.radiance) > 0.0;
             if (usable && cos_s > 0.0 && bsdf_pdf > 0.0) {
                 rays++;
-                if (!shadowed(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from))
-                    result += albedo * f_cos * ls.radiance * weight;
+                vec3 L = albedo * f_cos * ls.radiance * weight;
+                TraceRay r;
+                if (!shadow_ray(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from, r)) {
+                    result += L;
+                } else if (PAIR_SHADOWS) {
+                    later = PendingShadow(r, L, true);
+                } else if (!occluded(r)) {
+                    result += L;
+                }
             }
         } while (++k < count);
     }
@@ -222,12 +243,15 @@ struct Path {
     float eta_scale; // the product of (eta_t/eta_i)^2 over the refractions so far (roulette)
     uint depth;     // scattering events so far
     bool specular;  // the previous vertex was the camera or a specular lobe: no MIS
+    PendingShadow shadow; // the last vertex's light sample, traced with `ray`
+    bool ending;    // no next vertex: only `shadow` is left to trace
     bool alive;     // false once the path has ended; L is then its radiance
 };
 
 Path begin_path(Ray ray) {
-    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, vec3(0.0), NONE, 1.0, 0u, true,
-                true);
+    PendingShadow none = PendingShadow(TraceRay(ray, 0.0, NONE, NONE), vec3(0.0), false);
+    return Path(ray, vec3(0.0), vec3(1.0), 0.0, ray.origin, vec3(0.0), NONE, 1.0, 0u, true, none,
+                false, true);
 }
 
 // One vertex of the path: the ray's nearest hit, what it emits, next-event estimation there,
@@ -238,8 +262,19 @@ Path begin_path(Ray ray) {
 void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     Ray ray = path.ray;
     Hit hit;
-    rays++;
-    if (!trace_closest(ray, 0.0, FAR, path.from, hit)) {
+    bool follow = !path.ending;
+    if (follow) rays++;
+    // The previous vertex's shadow ray, where it waited (PAIR_SHADOWS), and this vertex's ray.
+    bool blocked;
+    trace_pair(PAIR_SHADOWS && path.shadow.pending, path.shadow.r, follow,
+               TraceRay(ray, FAR, path.from, NONE), blocked, hit);
+    if (PAIR_SHADOWS && path.shadow.pending && !blocked) path.L += path.shadow.L;
+    path.shadow.pending = false;
+    if (!follow) {
+        path.alive = false;
+        return;
+    }
+    if (hit.prim == NONE) {
         if (HAS_ENV_LIGHT) {
             // The environment, weighed against the sample direct_light() would have taken
             // (environment_pdf at the previous vertex's normal). The two weights sum to 1
@@ -296,10 +331,12 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
     // perfect mirror and glass are followed along their sampled direction only. One call
     // site for both lobes (bindings.glsl, "Loops on lavapipe").
-    if (!glass && (!metal || m.roughness > 0.0))
+    if (!glass && (!metal || m.roughness > 0.0)) {
         path.L += path.beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal,
                                            mirror, m.roughness, guide, ray.time, hit.prim, s,
-                                           rays);
+                                           rays, path.shadow);
+        path.shadow.L *= path.beta;
+    }
     // The direction's numbers, after next-event estimation's, for whichever lobe.
     u.dir = next_2d(s);
     u.ball = HAS_ROUGH_SPECULAR ? next_1d(s) : 0.0;
@@ -343,7 +380,9 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
         path.beta /= q;
     }
     if (!scattered || !(max3(path.beta) > 0.0)) {
-        path.alive = false;
+        // A light sample still waiting is traced by the next call, alone.
+        path.ending = path.shadow.pending;
+        path.alive = path.ending;
         return;
     }
     path.prev_p = sh.p;

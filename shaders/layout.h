@@ -95,7 +95,10 @@ DRT_CONST uint FEATURE_SPLIT_TEXELS = 1u << 18;
 // (FlatScene::triangles_listed).
 DRT_CONST uint FEATURE_TRIANGLE_LIST = 1u << 19;
 DRT_CONST uint FEATURE_QUAD_LIGHTS = 1u << 20; // a LIGHT_QUAD: its sampling and its pdf's half
-DRT_CONST uint FEATURE_COUNT = 21; // bits in use (host/render/features.cpp names each)
+// No tree (every primitive listed) and one light to sample a vertex: a vertex's shadow ray is
+// traced with the path's next ray (integrate.glsl, PAIR_SHADOWS). Off with DRT_SHADOW_PAIRS=0.
+DRT_CONST uint FEATURE_SHADOW_PAIRS = 1u << 21;
+DRT_CONST uint FEATURE_COUNT = 22; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
 DRT_CONST uint TRIANGLE_LIST_MAX = 8;
 // The images' texels a binding takes before the rest go to BINDING_TEXELS_HIGH: 2^27, the
@@ -510,7 +513,7 @@ static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
 static_assert(GUIDE_TARGETS_MAX == 4, "shaders/guiding.glsl writes out one cone a target");
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_QUAD_LIGHTS >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_SHADOW_PAIRS >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);

@@ -12,7 +12,7 @@ const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
     "alpha",   "sphere-lights", "rough-specular", "emission-only", "sphere-list", "spheres-only",
-    "split-texels", "triangle-list", "quad-lights"};
+    "split-texels", "triangle-list", "quad-lights", "shadow-pairs"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -76,6 +76,16 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
     // of the light and the extra ray a loss. Both are unbiased.
     if (!flat.env_texels.empty()) f |= gpu::FEATURE_ENV_MAP | gpu::FEATURE_ENV_LIGHT;
     if (flat.background_light) f |= gpu::FEATURE_ENV_LIGHT;
+    // No tree, and one light to sample at a vertex (the area lights or the environment, no
+    // punctual light): the shadow ray waits for the path's next ray, and the two read each
+    // listed primitive once (shaders/integrate.glsl, PAIR_SHADOWS; the kernel also needs
+    // --light-samples 1). DRT_SHADOW_PAIRS=0 traces each shadow ray at once instead, the same
+    // image bit for bit (Validation.PairedShadowRaysRenderTheSameBits).
+    const bool no_tree = flat.triangles_listed || (flat.spheres_listed && flat.triangles.empty());
+    const bool area = (f & gpu::FEATURE_AREA_LIGHTS) != 0, sky = (f & gpu::FEATURE_ENV_LIGHT) != 0;
+    const char* pairs = std::getenv("DRT_SHADOW_PAIRS");
+    if (no_tree && area != sky && flat.punctual.empty() && !(pairs && *pairs == '0'))
+        f |= gpu::FEATURE_SHADOW_PAIRS;
     return f | listed;
 }
 

@@ -43,6 +43,13 @@ const Case CASES[] = {
     // At most TRIANGLE_LIST_MAX triangles and no sphere are listed: no tree (beside a listed
     // sphere too: TexturesOfUnusedMaterialsOrOfSpheresCostNothing).
     {gpu::FEATURE_TRIANGLE_LIST, [](Scene& s) { s.triangles.resize(gpu::TRIANGLE_LIST_MAX); }},
+    // No tree and one light to sample: shadow rays go with the paths' rays. Not beside a
+    // punctual light or a sky as well (TheShadowPairsNeedOneLightSampleAVertex).
+    {gpu::FEATURE_TRIANGLE_LIST | gpu::FEATURE_AREA_LIGHTS | gpu::FEATURE_SHADOW_PAIRS,
+     [](Scene& s) {
+         s.triangles.resize(gpu::TRIANGLE_LIST_MAX);
+         s.materials[1].emission = glm::vec3(1.0f);
+     }},
     {gpu::FEATURE_SPHERES | gpu::FEATURE_SPHERE_LIST | gpu::FEATURE_SPHERES_ONLY,
      [](Scene& s) {
          s.triangles.clear();
@@ -171,6 +178,36 @@ TEST(Features, AUniformBackgroundIsALightWhereItIsTheOnlyOneOrWhenAskedFor) {
     Scene black = plain();
     black.sample_background = BackgroundSampling::On;
     EXPECT_EQ(features_of(black), 0u);
+}
+
+TEST(Features, TheShadowPairsNeedOneLightSampleAVertex) {
+    // Listed primitives only, and exactly one kind of light to sample at a vertex: the area
+    // lights or the sky (a sphere-only scene too). A punctual light beside them, both an area
+    // light and a sampled sky, a tree, or DRT_SHADOW_PAIRS=0: each shadow ray at once.
+    const uint32_t pairs = gpu::FEATURE_SHADOW_PAIRS;
+    Scene lit = plain();
+    lit.triangles.resize(gpu::TRIANGLE_LIST_MAX);
+    lit.materials[1].emission = glm::vec3(1.0f);
+    EXPECT_EQ(features_of(lit) & pairs, pairs);
+    Scene sky = plain();
+    sky.triangles.clear();
+    sky.spheres.push_back(Sphere{});
+    sky.background = glm::vec3(0.5f);
+    EXPECT_EQ(features_of(sky) & (pairs | gpu::FEATURE_ENV_LIGHT), pairs | gpu::FEATURE_ENV_LIGHT);
+    Scene point = lit;
+    point.punctual_lights.push_back(PunctualLight{});
+    EXPECT_EQ(features_of(point) & pairs, 0u);
+    Scene both = lit;
+    both.background = glm::vec3(0.5f);
+    both.sample_background = BackgroundSampling::On;
+    EXPECT_EQ(features_of(both) & (pairs | gpu::FEATURE_ENV_LIGHT), gpu::FEATURE_ENV_LIGHT);
+    Scene tree = plain();
+    tree.materials[1].emission = glm::vec3(1.0f);
+    EXPECT_EQ(features_of(tree) & pairs, 0u);
+    ::setenv("DRT_SHADOW_PAIRS", "0", 1);
+    const uint32_t off = features_of(lit);
+    ::unsetenv("DRT_SHADOW_PAIRS");
+    EXPECT_EQ(off & pairs, 0u);
 }
 
 TEST(Features, TexturesOfUnusedMaterialsOrOfSpheresCostNothing) {

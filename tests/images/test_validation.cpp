@@ -10,6 +10,7 @@
 #include "render/flatten.h"
 #include "render/renderer.h"
 #include "scene/gltf.h"
+#include "images/helpers.h"
 #include "shaders/harness.h"
 #include "vk/context.h"
 
@@ -87,6 +88,60 @@ TEST(Validation, EveryFeatureForcedRendersTheSameScene) {
     // The same estimators but for the order of a few branches: within a few per cent at 16
     // spp over 768 pixels (the scene's mean is dominated by its lit walls).
     EXPECT_NEAR(forced / specialised, 1.0, 0.05) << forced << " against " << specialised;
+    EXPECT_EQ(vk::Context::validation_messages(), 0);
+}
+
+// Where a scene has no tree and one light to sample, a vertex's shadow ray waits and is traced
+// with the path's next ray, or alone when the path ends there (integrate.glsl, PAIR_SHADOWS).
+// Each ray's result is the one it has alone and the light is added in the same order, so the
+// image must be the one DRT_SHADOW_PAIRS=0 gives (every shadow ray traced at once), bit for
+// bit: a light sample lost where roulette or an absorbed bounce ends a path, or one counted
+// twice, or its throughput taken after the bounce, would change it. Two listed-only scenes:
+// a quad light over diffuse and rough-metal spheres on a floor (8 bounces, so roulette ends
+// paths after their last light sample), and a diffuse sphere lit by its sky alone.
+TEST(Validation, PairedShadowRaysRenderTheSameBits) {
+    Scene room;
+    room.materials = {diffuse(glm::vec3(0.7f)), emitter(glm::vec3(4.0f)), Material{}};
+    room.materials[2].base_color = glm::vec3(0.9f, 0.8f, 0.6f);
+    room.materials[2].metallic = 1.0f;
+    room.materials[2].roughness = 0.3f;
+    quad(room, glm::vec3(-2, 0, 1), glm::vec3(4, 0, 0), glm::vec3(0, 0, -4), 0); // floor, up
+    quad(room, glm::vec3(-0.5f, 2, -1.5f), glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), 1); // light, down
+    room.spheres.push_back({glm::vec3(-0.5f, 0.5f, -1), 0.5f, 0, 0});
+    room.spheres.push_back({glm::vec3(0.7f, 0.4f, -0.6f), 0.4f, 2, 0});
+    room.camera = camera_at(glm::vec3(0, 0.8f, 2.5f), 0.8f);
+    Scene sky;
+    sky.materials = {diffuse(glm::vec3(0.8f))};
+    sky.spheres.push_back({glm::vec3(0, 0, -3), 1.0f, 0, 0});
+    sky.background = glm::vec3(1.0f, 0.9f, 0.7f);
+    sky.camera = camera_at(glm::vec3(0), 0.9f);
+    for (const Scene* scene : {&room, &sky}) {
+        for (uint32_t sampler : {gpu::SAMPLER_JITTERED, gpu::SAMPLER_ADAPTIVE}) {
+            SCOPED_TRACE(std::string(scene == &room ? "room" : "sky") + " sampler " +
+                         std::to_string(sampler));
+            RenderSettings rs;
+            rs.width = 24;
+            rs.height = 16;
+            rs.spp = 16;
+            rs.max_bounces = 8;
+            rs.sampler = sampler;
+            FlatScene flat = flatten(*scene);
+            auto image = [&](bool paired) {
+                if (!paired) ::setenv("DRT_SHADOW_PAIRS", "0", 1);
+                std::unique_ptr<Renderer> r = make_renderer(context(), *scene, flat, rs);
+                ::unsetenv("DRT_SHADOW_PAIRS");
+                EXPECT_EQ((r->features() & gpu::FEATURE_SHADOW_PAIRS) != 0, paired);
+                r->render(rs.spp);
+                return r->image();
+            };
+            const std::vector<float> paired = image(true), alone = image(false);
+            ASSERT_EQ(paired.size(), alone.size());
+            double sum = 0.0;
+            for (float v : paired) sum += v;
+            EXPECT_GT(sum, 0.0);
+            EXPECT_EQ(std::memcmp(paired.data(), alone.data(), paired.size() * sizeof(float)), 0);
+        }
+    }
     EXPECT_EQ(vk::Context::validation_messages(), 0);
 }
 

@@ -19,13 +19,13 @@ void main() {
     float t_max = cases[i].origin.w;
     uint from = cases[i].leaving.x == 0u ? NONE : cases[i].leaving.x - 1u;
     Hit hit;
-    trace_closest(ray, 0.0, t_max, from, hit);
+    trace_closest(ray, t_max, from, hit);
     Hit brute;
     brute.t = t_max;
     brute.prim = NONE;
     RayShear sh = make_shear(ray.dir);
     for (uint p = 0u; p < globals.num_triangles + globals.num_spheres; ++p)
-        intersect_prim(ray, sh, p, 0.0, from, NONE, brute);
-    bool occ = occluded(ray, 0.0, t_max, from, NONE);
+        intersect_prim(ray, sh, p, from, NONE, brute);
+    bool occ = occluded(TraceRay(ray, t_max, from, NONE));
     results[i] = TraverseResult(hit.prim, hit.t, brute.prim, brute.t, occ ? 1u : 0u, 0u, 0u, 0u);
 }
