@@ -140,10 +140,11 @@ bool walk_tree(Ray ray, RayShear sh, uint from, uint to, bool any_hit, BvhNode r
 // A lane's shadow ray (any hit: `blocked`) and its path's next ray (nearest hit: `hit`), each
 // optional (`shadow`, `path`). A path vertex's shadow ray and the ray to its next vertex are
 // both known once it is shaded, and the few primitives listed outside the tree (SPHERE_LIST,
-// TRIANGLE_LIST) are read once for the two rays. Through the tree each kind of ray goes on
-// its own, the subgroup's shadow rays first: run through one loop, a lane's second ray started
-// as soon as its first was done, but then waited on the other lanes' leaves, and the loop cost
-// more than it saved (README "Tried and dropped").
+// TRIANGLE_LIST) are read once for the two rays: where they are all there is, the path tracer
+// passes both (integrate.glsl, PAIR_SHADOWS). Through a tree each kind of ray goes on its own,
+// the shadow rays first. Run through one loop instead, a lane's second ray begun as soon as its
+// first was done, the rays still waited on the other lanes at every leaf, and the loop cost
+// more than it saved (docs/speed-history.md, "How much of a loop iteration the lanes use").
 void trace_pair(bool shadow, TraceRay sr, bool path, TraceRay pr, out bool blocked,
                 out Hit hit) {
     blocked = false;

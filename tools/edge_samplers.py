@@ -4,10 +4,18 @@ area under random straight edges through the unit square, estimated from N point
 drt's stratified patterns, built as shaders/sampling.glsl builds them:
 
   jittered  plain N = m x n jittered cells (Shirley 10.11.1), for comparison;
+  mj        multi-jittered (Chiu, Shirley & Wang 1994): CMJ's cells and sub-cells, but each
+            row and each column shuffled on its own, for comparison;
   cmj       correlated multi-jittered (Kensler 2013), drt's `jittered`;
   sobol     the (0,2)-net of Sobol' dimensions 0 and 1 under drt's hashed Owen scramble
             (Burley 2020's Laine-Karras hash), drt's `sobol`;
-  owen      the same net under a fully random nested uniform scramble (Owen 1995).
+  owen      the same net under a fully random nested uniform scramble (Owen 1995);
+  xor       the same net under a random digital shift only (one XOR a dimension).
+
+mj against cmj shows where CMJ's lead comes from: the same strata, but in CMJ every cell of a
+column takes the same sub-row and every cell of a row the same sub-column, so its points sit
+almost on a jittered lattice; shuffled independently they lose that, and more than the net
+gives up. The digital shift keeps the net's own regular structure and comes closest to CMJ.
 
 An edge in one 2D pair is where a pixel's error comes from at a silhouette (the pixel pair) and
 at a shadow's edge (the light pair), so this is the comparison behind README "Which sampler
@@ -103,6 +111,24 @@ def cmj(n, trials, rng):
     return np.stack([(cx + (sy + j[..., 0]) / k) / m, (cy + (sx + j[..., 1]) / m) / k], -1)
 
 
+def mj(n, trials, rng):
+    m, k = grid(n)
+    c = np.arange(n)[None, :].repeat(trials, 0)
+    cx, cy = c % m, c // m
+    t = np.arange(trials)[:, None]
+    # Each row's cells take their sub-rows in a shuffle of their own, each column's cells their
+    # sub-columns (CMJ shares one shuffle among all rows, one among all columns).
+    sub_row = np.argsort(rng.random((trials, k, m)), 2)[t, cy, cx]
+    sub_col = np.argsort(rng.random((trials, m, k)), 2)[t, cx, cy]
+    j = rng.random((trials, n, 2))
+    return np.stack([(cx + (sub_col + j[..., 0]) / k) / m, (cy + (sub_row + j[..., 1]) / m) / k],
+                    -1)
+
+
+def digital_shift(digits, seed):
+    return digits ^ seed
+
+
 def jittered(n, trials, rng):
     m, k = grid(n)
     c = np.arange(n)[None, :].repeat(trials, 0)
@@ -147,15 +173,18 @@ def main():
         return float(np.mean((inside.mean(1) - exact) ** 2))
 
     print("mean squared error of the area under a random edge, %d trials" % a.trials)
-    print("%6s %12s %12s %12s %12s   cmj/sobol cmj/owen" % ("points", "jittered", "cmj", "sobol",
-                                                            "owen"))
+    names = ["jittered", "mj", "cmj", "sobol", "owen", "xor"]
+    print(("%6s" + " %11s" * len(names) + "   cmj/sobol cmj/owen cmj/mj cmj/xor")
+          % tuple(["points"] + names))
     for n in [int(x) for x in a.points.split(",")]:
-        e = {"jittered": error(jittered(n, a.trials, rng)), "cmj": error(cmj(n, a.trials, rng)),
+        e = {"jittered": error(jittered(n, a.trials, rng)), "mj": error(mj(n, a.trials, rng)),
+             "cmj": error(cmj(n, a.trials, rng)),
              "sobol": error(net(n, a.trials, laine_karras, rng)),
-             "owen": error(net(n, a.trials, owen_random, rng))}
-        print("%6d %12.4g %12.4g %12.4g %12.4g   %9.3f %8.3f" % (
-            n, e["jittered"], e["cmj"], e["sobol"], e["owen"], e["cmj"] / e["sobol"],
-            e["cmj"] / e["owen"]))
+             "owen": error(net(n, a.trials, owen_random, rng)),
+             "xor": error(net(n, a.trials, digital_shift, rng))}
+        print(("%6d" + " %11.4g" * len(names) + "   %9.3f %8.3f %6.3f %7.3f") % tuple(
+            [n] + [e[k] for k in names] +
+            [e["cmj"] / e["sobol"], e["cmj"] / e["owen"], e["cmj"] / e["mj"], e["cmj"] / e["xor"]]))
 
 
 if __name__ == "__main__":
