@@ -59,6 +59,29 @@ TEST(Validation, SynchronizationValidationFindsNoHazardInARender) {
 namespace drt::test {
 namespace {
 
+// The image of `scene`, with the environment variable `hook` (one of drt's switches for a
+// choice it makes on its own) set to 0 while the renderer is made, unless it is null; the
+// feature bits the renderer chose go to `features`.
+std::vector<float> image_unless(const Scene& scene, const FlatScene& flat,
+                                const RenderSettings& rs, const char* hook,
+                                uint32_t* features = nullptr) {
+    if (hook) ::setenv(hook, "0", 1);
+    std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
+    if (hook) ::unsetenv(hook);
+    if (features) *features = r->features();
+    r->render(rs.spp);
+    return r->image();
+}
+
+// The same bits, and a picture rather than two black images.
+void expect_same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    double sum = 0.0;
+    for (float v : a) sum += v;
+    EXPECT_GT(sum, 0.0);
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
+}
+
 // DRT_ALL_FEATURES=1 (tools/bench's "every feature compiled in" row) must render the scene,
 // not a black image: with every bit forced, the texture code reads material slots and vertex
 // attributes a scene without textures has none of, so flatten() packs neutral ones
@@ -126,20 +149,13 @@ TEST(Validation, PairedShadowRaysRenderTheSameBits) {
             rs.max_bounces = 8;
             rs.sampler = sampler;
             FlatScene flat = flatten(*scene);
-            auto image = [&](bool paired) {
-                if (!paired) ::setenv("DRT_SHADOW_PAIRS", "0", 1);
-                std::unique_ptr<Renderer> r = make_renderer(context(), *scene, flat, rs);
-                ::unsetenv("DRT_SHADOW_PAIRS");
-                EXPECT_EQ((r->features() & gpu::FEATURE_SHADOW_PAIRS) != 0, paired);
-                r->render(rs.spp);
-                return r->image();
-            };
-            const std::vector<float> paired = image(true), alone = image(false);
-            ASSERT_EQ(paired.size(), alone.size());
-            double sum = 0.0;
-            for (float v : paired) sum += v;
-            EXPECT_GT(sum, 0.0);
-            EXPECT_EQ(std::memcmp(paired.data(), alone.data(), paired.size() * sizeof(float)), 0);
+            uint32_t on = 0, off = 0;
+            const std::vector<float> paired = image_unless(*scene, flat, rs, nullptr, &on);
+            const std::vector<float> alone =
+                image_unless(*scene, flat, rs, "DRT_SHADOW_PAIRS", &off);
+            EXPECT_NE(on & gpu::FEATURE_SHADOW_PAIRS, 0u);
+            EXPECT_EQ(off & gpu::FEATURE_SHADOW_PAIRS, 0u);
+            expect_same_bits(paired, alone);
         }
     }
     EXPECT_EQ(vk::Context::validation_messages(), 0);
@@ -163,19 +179,8 @@ TEST(Validation, FrozenSpecialisationRendersTheBitsVulkansDoes) {
             rs.spp = 4;
             rs.max_bounces = 4;
             rs.sampler = sampler;
-            auto image = [&](bool frozen) {
-                if (!frozen) ::setenv("DRT_FREEZE_SPECIALIZATION", "0", 1);
-                std::unique_ptr<Renderer> r = make_renderer(context(), scene, flat, rs);
-                ::unsetenv("DRT_FREEZE_SPECIALIZATION");
-                r->render(rs.spp);
-                return r->image();
-            };
-            const std::vector<float> frozen = image(true), vulkan = image(false);
-            ASSERT_EQ(frozen.size(), vulkan.size());
-            double sum = 0.0;
-            for (float v : frozen) sum += v;
-            EXPECT_GT(sum, 0.0); // a picture, not two black images
-            EXPECT_TRUE(std::memcmp(frozen.data(), vulkan.data(), frozen.size() * 4) == 0);
+            expect_same_bits(image_unless(scene, flat, rs, nullptr),
+                             image_unless(scene, flat, rs, "DRT_FREEZE_SPECIALIZATION"));
         }
     }
     EXPECT_EQ(vk::Context::validation_messages(), 0);
