@@ -180,7 +180,9 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // normal alone, as Mitsuba 3 does (no geometric test; a metal direction below it is absorbed
 // as fuzz() absorbs it); a shadow ray leaves from the side of the surface it goes to. Where
 // diffuse bounces are guided (guiding.glsl), the BSDF strategy's density is the mixture's,
-// `guide`, while f cos stays albedo cos / pi.
+// `guide`, while f cos stays albedo cos / pi. Returns the light found, before the path's
+// throughput; with PAIR_SHADOWS the (only) sample's shadow ray is not traced here but left in
+// `later`, its light likewise before the throughput, which the caller applies to both.
 vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, vec3 mirror,
                   float roughness, GuideCones guide, float time, uint from, inout Sampler s,
                   inout uint rays, inout PendingShadow later) {
