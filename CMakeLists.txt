@@ -127,6 +127,7 @@ add_library(drt_core STATIC
   host/vk/buffer.cpp
   host/vk/context.cpp
   host/vk/device_select.cpp
+  host/vk/kernel_cache.cpp
   host/vk/pipeline.cpp
   host/vk/specialize.cpp
   host/vk/swapchain.cpp

@@ -2,6 +2,7 @@
 #include "vk/pipeline.h"
 
 #include "error.h"
+#include "vk/kernel_cache.h"
 #include "vk/specialize.h"
 
 #include <string>
@@ -31,10 +32,12 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const uint32_t> spirv,
     check(vkCreatePipelineLayout(ctx.device, &pli, nullptr, &layout_), "vkCreatePipelineLayout");
 
     // The constants frozen into the module where SPIRV-Tools can (specialize.h): lavapipe then
-    // compiles only the code the scene uses. Otherwise Vulkan specialises it.
+    // compiles only the code the scene uses. Otherwise Vulkan specialises it. A module frozen
+    // with the same values by an earlier process is read from the kernel cache
+    // (kernel_cache.h).
     std::vector<uint32_t> frozen;
     if (!specialization.empty() && freezing_specialization())
-        frozen = freeze_specialization(spirv, specialization);
+        frozen = frozen_kernel(spirv, specialization, kernel_cache_dir()).words;
     if (!frozen.empty()) spirv = frozen;
     VkShaderModuleCreateInfo smi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     smi.codeSize = spirv.size_bytes();
