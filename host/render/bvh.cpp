@@ -1,14 +1,18 @@
 // bvh.cpp — BVH construction: binned SAH over primitive centroids (Wald 2007, "On fast
 // construction of SAH-based bounding volume hierarchies"), an object-median baseline, a depth
 // guard that keeps every tree within the GPU traversal stack, and the SAH cost of a built tree.
-// Nodes are written depth-first into the 32-byte layout of shaders/layout.h.
+// Nodes are written depth-first into the 32-byte layout of shaders/layout.h, large subtrees on
+// threads of their own (Builder, below) in the same order.
 #include "render/bvh.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <future>
+#include <thread>
 
 namespace drt {
 namespace {
@@ -167,6 +171,203 @@ struct Task {
     Bounds bounds;  // of refs[first, first + count), found while the parent partitioned them
 };
 
+// What becomes of a node: a leaf, or children of refs[0, left) and refs[left, count).
+struct Split {
+    bool leaf = false;
+    uint32_t left = 0;
+    Bounds lb, rb; // the children's
+};
+
+// Subtrees of at least this many primitives may be built on a thread of their own: below it a
+// thread's start costs more than the subtree (a 330k-triangle tree builds in 0.2 s on one core).
+constexpr uint32_t kParallelMin = 8192;
+// A node slot the parallel build reserved and left unused (compact() removes it).
+constexpr uint32_t kUnusedSlot = 0xffffffffu;
+
+// The build, top-down and depth-first. A subtree of c primitives has at most 2c - 1 nodes: its
+// root, written by its parent, and at most 2c - 2 below it, which the build writes from a slot
+// `desc` on in depth-first order, left child first. Run on one thread that is exactly the order
+// of one depth-first walk. Run in parallel, a node's two subtrees are built at the same time
+// into regions reserved by that bound, the left's before the right's, and compact() then closes
+// the gaps in order: the same nodes in the same order, so the tree, and the images, do not
+// depend on the thread count or on which thread finished first.
+class Builder {
+  public:
+    Builder(std::vector<Ref>& refs, std::vector<gpu::BvhNode>& nodes, const BvhOptions& options,
+            int threads)
+        : refs_(refs), nodes_(nodes), bins_(std::clamp(options.bins, 2, kMaxBins)),
+          max_leaf_(static_cast<uint32_t>(std::clamp(options.max_leaf, 1, kMaxLeafLimit))),
+          use_sah_(options.split == BvhSplit::Sah), options_(options), threads_(threads),
+          spare_(threads - 1) {}
+
+    // Builds the subtree of t (root nodes_[t.node]) with its other nodes from slot desc on;
+    // returns its depth, and in `end` one past the last slot it wrote (serially) or reserved.
+    uint32_t build(const Task& t, uint32_t desc, uint32_t& end) {
+        if (threads_ == 1 || t.count < kParallelMin) return serial(t, desc, end);
+        parallel_ = true;
+        const Split s = split(t);
+        write(t, s, desc);
+        if (s.leaf) { // a large node is never a leaf (max_leaf <= 31), but the rule is split's
+            end = desc;
+            return t.depth;
+        }
+        const Task lt{desc, t.first, s.left, t.depth + 1, s.lb};
+        const Task rt{desc + 1, t.first + s.left, t.count - s.left, t.depth + 1, s.rb};
+        const uint32_t l_desc = desc + 2, r_desc = l_desc + 2 * s.left - 2;
+        uint32_t l_end = 0, r_end = 0, r_depth = 0;
+        std::future<uint32_t> right;
+        if (take_thread())
+            right = std::async(std::launch::async, [&] {
+                const uint32_t d = build(rt, r_desc, r_end);
+                spare_.fetch_add(1);
+                return d;
+            });
+        const uint32_t l_depth = build(lt, l_desc, l_end);
+        r_depth = right.valid() ? right.get() : build(rt, r_desc, r_end);
+        end = r_desc + 2 * rt.count - 2;
+        return std::max(l_depth, r_depth);
+    }
+
+    bool parallel() const { return parallel_; }
+
+  private:
+    // One thread's walk with an explicit stack; it never holds more than one pending sibling
+    // per level. Children get the next two free slots.
+    uint32_t serial(const Task& root, uint32_t used, uint32_t& end) {
+        uint32_t depth = 0;
+        std::vector<Task> stack;
+        stack.reserve(2 * kMaxDepth);
+        stack.push_back(root);
+        while (!stack.empty()) {
+            Task t = stack.back();
+            stack.pop_back();
+            depth = std::max(depth, t.depth);
+            const Split s = split(t);
+            write(t, s, used);
+            if (s.leaf) continue;
+            stack.push_back({used + 1, t.first + s.left, t.count - s.left, t.depth + 1, s.rb});
+            stack.push_back({used, t.first, s.left, t.depth + 1, s.lb});
+            used += 2;
+        }
+        end = used;
+        return depth;
+    }
+
+    // nodes_[t.node]: its box, and its leaf range or its children's slot.
+    void write(const Task& t, const Split& s, uint32_t children) {
+        gpu::BvhNode& node = nodes_[t.node];
+        node.lo = t.bounds.box.lo;
+        node.hi = t.bounds.box.hi;
+        node.left_first = s.leaf ? t.first : children;
+        node.count = s.leaf ? t.count : 0;
+    }
+
+    // Whether a node is a leaf, and if not, its primitives partitioned in place.
+    Split split(const Task& t) const {
+        Ref* r = refs_.data() + t.first;
+        const Aabb& box = t.bounds.box;
+        const Aabb& cbox = t.bounds.cbox;
+        // Depth guard. Invariant: depth + ceil_log2(count) <= kMaxDepth at every node, which holds
+        // at the root (n < 2^32) and bounds the leaves' depth. A median split keeps it (halving
+        // count takes one off ceil_log2); an SAH split may shed as little as one primitive, so it
+        // is allowed only while a child one level down still satisfies the invariant.
+        const bool sah_here = use_sah_ && t.depth + 1 + ceil_log2(t.count) <= kMaxDepth;
+
+        Split out;
+        if (sah_here) {
+            float k[3];
+            SahSplit s;
+            if (t.count == 2) {
+                // Every plane between two distinct centroids yields the same two children, so
+                // price that split directly; a third or more of all inner nodes are such pairs.
+                s.valid = cbox.lo != cbox.hi;
+                s.cost = Aabb{r[0].lo, r[0].hi}.area() + Aabb{r[1].lo, r[1].hi}.area();
+            } else {
+                s = find_sah_split(r, t.count, cbox, bins_, k);
+            }
+            // Compare leaf and split costs both multiplied by A_parent: no division, and a node of
+            // zero area (points on a line) gives a tie that prefers the leaf.
+            float area = box.area();
+            float split_cost =
+                options_.traversal_cost * area + options_.intersection_cost * s.cost;
+            float leaf_cost = options_.intersection_cost * static_cast<float>(t.count) * area;
+            out.leaf = t.count <= max_leaf_ && (!s.valid || leaf_cost <= split_cost);
+            if (!out.leaf && s.valid && t.count == 2) {
+                out.left = 1;
+                out.lb.add(r[0]);
+                out.rb.add(r[1]);
+            } else if (!out.leaf && s.valid) {
+                const int axis = s.axis;
+                const float cmin = cbox.lo[axis];
+                const float ka = k[axis];
+                // Partition in place, gathering both children's bounds on the way.
+                uint32_t i = 0, j = t.count;
+                while (i < j) {
+                    if (bin_index(centre(r[i])[axis], cmin, ka, bins_) < s.bin) {
+                        out.lb.add(r[i++]);
+                    } else {
+                        std::swap(r[i], r[--j]);
+                        out.rb.add(r[j]);
+                    }
+                }
+                out.left = i;
+            }
+        } else {
+            out.leaf = t.count <= max_leaf_;
+        }
+        if (out.leaf) return out;
+        // Median when SAH is off or too deep, when every centroid coincides (SAH found no plane;
+        // this halves the index range), or should the partition disagree with the bins.
+        if (out.left == 0 || out.left == t.count) {
+            out.left = median_split(r, t.count, cbox);
+            out.lb = bounds_of(r, out.left);
+            out.rb = bounds_of(r + out.left, t.count - out.left);
+        }
+        return out;
+    }
+
+    // A thread for a subtree, if one is spare.
+    bool take_thread() {
+        int n = spare_.load();
+        while (n > 0)
+            if (spare_.compare_exchange_weak(n, n - 1)) return true;
+        return false;
+    }
+
+    std::vector<Ref>& refs_;
+    std::vector<gpu::BvhNode>& nodes_;
+    const int bins_;
+    const uint32_t max_leaf_;
+    const bool use_sah_;
+    const BvhOptions& options_;
+    const int threads_;
+    std::atomic<int> spare_;
+    std::atomic<bool> parallel_ = false;
+};
+
+int thread_count(const BvhOptions& options) {
+    if (options.threads > 0) return options.threads;
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+// Removes the slots a parallel build reserved and left unused, keeping the order of the rest,
+// and renumbers the children of inner nodes to match.
+void compact(std::vector<gpu::BvhNode>& nodes) {
+    std::vector<uint32_t> index(nodes.size());
+    uint32_t used = 0;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        index[i] = used;
+        if (nodes[i].count != kUnusedSlot) ++used;
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        gpu::BvhNode node = nodes[i];
+        if (node.count == kUnusedSlot) continue;
+        if (node.count == 0) node.left_first = index[node.left_first];
+        nodes[index[i]] = node; // index[i] <= i: nothing unread is overwritten
+    }
+    nodes.resize(used);
+}
+
 } // namespace
 
 Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
@@ -184,104 +385,23 @@ Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options) {
         return bvh;
     }
 
-    const int bins = std::clamp(options.bins, 2, kMaxBins);
-    const auto max_leaf = static_cast<uint32_t>(std::clamp(options.max_leaf, 1, kMaxLeafLimit));
-    const bool use_sah = options.split == BvhSplit::Sah;
-
     std::vector<Ref> refs(n);
     for (uint32_t i = 0; i < n; ++i) refs[i] = {prims[i].lo, i, prims[i].hi, 0};
 
-    // A binary tree with at most n leaves has at most 2n - 1 nodes; trimmed at the end.
-    bvh.nodes.resize(2 * static_cast<size_t>(n) - 1);
-    uint32_t used = 1;
+    // A binary tree with at most n leaves has at most 2n - 1 nodes; trimmed at the end. The
+    // parallel build leaves some slots unused, marked.
+    const int threads = thread_count(options);
+    const bool parallel = threads > 1 && n >= kParallelMin;
+    bvh.nodes.resize(2 * static_cast<size_t>(n) - 1,
+                     gpu::BvhNode{glm::vec3(0.0f), 0, glm::vec3(0.0f),
+                                  parallel ? kUnusedSlot : 0u});
+    Builder builder(refs, bvh.nodes, options, parallel ? threads : 1);
+    uint32_t end = 0;
+    const Task root{0, 0, n, 1, bounds_of(refs.data(), n)};
+    bvh.depth = builder.build(root, 1, end);
+    if (builder.parallel()) compact(bvh.nodes);
+    else bvh.nodes.resize(end);
 
-    // Depth-first with an explicit stack; it never holds more than one pending sibling per level.
-    std::vector<Task> stack;
-    stack.reserve(2 * kMaxDepth);
-    stack.push_back({0, 0, n, 1, bounds_of(refs.data(), n)});
-    while (!stack.empty()) {
-        Task t = stack.back();
-        stack.pop_back();
-        Ref* r = refs.data() + t.first;
-        const Aabb& box = t.bounds.box;
-        const Aabb& cbox = t.bounds.cbox;
-        gpu::BvhNode& node = bvh.nodes[t.node];
-        node.lo = box.lo;
-        node.hi = box.hi;
-        bvh.depth = std::max(bvh.depth, t.depth);
-
-        // Depth guard. Invariant: depth + ceil_log2(count) <= kMaxDepth at every node, which holds
-        // at the root (n < 2^32) and bounds the leaves' depth. A median split keeps it (halving
-        // count takes one off ceil_log2); an SAH split may shed as little as one primitive, so it
-        // is allowed only while a child one level down still satisfies the invariant.
-        const bool sah_here = use_sah && t.depth + 1 + ceil_log2(t.count) <= kMaxDepth;
-
-        uint32_t left = 0;
-        bool leaf = false;
-        Bounds lb, rb; // the children's
-        if (sah_here) {
-            float k[3];
-            SahSplit s;
-            if (t.count == 2) {
-                // Every plane between two distinct centroids yields the same two children, so
-                // price that split directly; a third or more of all inner nodes are such pairs.
-                s.valid = cbox.lo != cbox.hi;
-                s.cost = Aabb{r[0].lo, r[0].hi}.area() + Aabb{r[1].lo, r[1].hi}.area();
-            } else {
-                s = find_sah_split(r, t.count, cbox, bins, k);
-            }
-            // Compare leaf and split costs both multiplied by A_parent: no division, and a node of
-            // zero area (points on a line) gives a tie that prefers the leaf.
-            float area = box.area();
-            float split_cost =
-                options.traversal_cost * area + options.intersection_cost * s.cost;
-            float leaf_cost = options.intersection_cost * static_cast<float>(t.count) * area;
-            leaf = t.count <= max_leaf && (!s.valid || leaf_cost <= split_cost);
-            if (!leaf && s.valid && t.count == 2) {
-                left = 1;
-                lb.add(r[0]);
-                rb.add(r[1]);
-            } else if (!leaf && s.valid) {
-                const int axis = s.axis;
-                const float cmin = cbox.lo[axis];
-                const float ka = k[axis];
-                // Partition in place, gathering both children's bounds on the way.
-                uint32_t i = 0, j = t.count;
-                while (i < j) {
-                    if (bin_index(centre(r[i])[axis], cmin, ka, bins) < s.bin) {
-                        lb.add(r[i++]);
-                    } else {
-                        std::swap(r[i], r[--j]);
-                        rb.add(r[j]);
-                    }
-                }
-                left = i;
-            }
-        } else {
-            leaf = t.count <= max_leaf;
-        }
-
-        if (leaf) {
-            node.left_first = t.first;
-            node.count = t.count;
-            continue;
-        }
-        // Median when SAH is off or too deep, when every centroid coincides (SAH found no plane;
-        // this halves the index range), or should the partition disagree with the bins.
-        if (left == 0 || left == t.count) {
-            left = median_split(r, t.count, cbox);
-            lb = bounds_of(r, left);
-            rb = bounds_of(r + left, t.count - left);
-        }
-
-        node.left_first = used;
-        node.count = 0;
-        stack.push_back({used + 1, t.first + left, t.count - left, t.depth + 1, rb});
-        stack.push_back({used, t.first, left, t.depth + 1, lb});
-        used += 2;
-    }
-
-    bvh.nodes.resize(used);
     bvh.prim_index.resize(n);
     for (uint32_t i = 0; i < n; ++i) bvh.prim_index[i] = refs[i].id;
     bvh.build_seconds =

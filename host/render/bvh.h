@@ -45,6 +45,9 @@ struct BvhOptions {
     // SAH cost constants: cost of one node visit and one primitive test, in the same unit.
     float traversal_cost = 1.0f;
     float intersection_cost = 1.0f;
+    // Threads building subtrees of 8192 primitives or more at once (0: one a core). The tree is
+    // the same for every count, node for node.
+    int threads = 0;
 };
 
 struct Bvh {
@@ -67,6 +70,8 @@ struct Bvh {
 //  - Depth never exceeds gpu::BVH_STACK_SIZE: SAH is used at a node of n primitives at depth d
 //    only while d + 1 + ceil(log2 n) <= BVH_STACK_SIZE, below that by object-median splits.
 //  - bins is clamped to [2, 64]. build_seconds covers the build, not the sah_cost() call.
+//  - The result does not depend on options.threads: the parallel build lays the nodes out as
+//    the serial one does.
 Bvh build_bvh(const std::vector<Aabb>& prims, const BvhOptions& options = {});
 
 // SAH cost of a built tree: sum over inner nodes of C_trav * A(node) / A(root) plus sum over

@@ -317,13 +317,68 @@ TEST(Bvh, SahCostOfHandBuiltTree) {
     EXPECT_NEAR(sah_cost(bvh), 2.8f, 1e-5f);
 }
 
+bool same_node(const gpu::BvhNode& a, const gpu::BvhNode& b) {
+    return a.lo == b.lo && a.hi == b.hi && a.left_first == b.left_first && a.count == b.count;
+}
+
+TEST(Bvh, TheTreeIsTheSameOnAnyNumberOfThreads) {
+    // Subtrees of 8192 primitives or more may be built on threads of their own (bvh.cpp), into
+    // reserved regions that are compacted afterwards; the nodes must come out as one thread lays
+    // them down, whatever the count, or the images would depend on the machine. Inputs large
+    // enough to split across threads: random, a sphere, a sphere beside a flat ground of two
+    // triangles (the root's split one-sided, like the race's displaced scene), the depth guard's
+    // pathological spacing (median splits below it), and 20,000 identical boxes (index halving).
+    std::vector<std::pair<std::string, std::vector<Aabb>>> inputs;
+    inputs.emplace_back("random", random_triangles(60000, 0.01f, 3));
+    inputs.emplace_back("sphere", sphere_triangles(120, 200));
+    std::vector<Aabb> ground = sphere_triangles(100, 100);
+    ground.push_back({glm::vec3(-50.0f, -1.0f, -50.0f), glm::vec3(50.0f, -1.0f, 50.0f)});
+    ground.push_back({glm::vec3(-50.0f, -1.0f, -50.0f), glm::vec3(50.0f, -1.0f, 50.0f)});
+    inputs.emplace_back("sphere on a ground", ground);
+    std::vector<Aabb> spaced;
+    for (int i = 0; i < 40000; ++i) {
+        float x = std::exp2(static_cast<float>(i) / 400.0f - 60.0f);
+        spaced.push_back({glm::vec3(x, 0.0f, 0.0f), glm::vec3(2.0f * x, 1.0f, 1.0f)});
+    }
+    inputs.emplace_back("exponentially spaced", spaced);
+    inputs.emplace_back("identical", std::vector<Aabb>(20000, Aabb{glm::vec3(0.0f), glm::vec3(1.0f)}));
+    for (const auto& [name, prims] : inputs) {
+        for (BvhSplit split : {BvhSplit::Sah, BvhSplit::Median}) {
+            SCOPED_TRACE(name + (split == BvhSplit::Sah ? ", SAH" : ", median"));
+            BvhOptions one;
+            one.split = split;
+            one.threads = 1;
+            const Bvh serial = build_bvh(prims, one);
+            ASSERT_TRUE(valid_tree(serial, prims, 4));
+            for (int threads : {2, 3, 8}) {
+                SCOPED_TRACE(std::to_string(threads) + " threads");
+                BvhOptions many = one;
+                many.threads = threads;
+                const Bvh parallel = build_bvh(prims, many);
+                ASSERT_EQ(parallel.nodes.size(), serial.nodes.size());
+                size_t differ = 0;
+                for (size_t i = 0; i < serial.nodes.size(); ++i)
+                    differ += !same_node(parallel.nodes[i], serial.nodes[i]);
+                EXPECT_EQ(differ, 0u) << "nodes differ";
+                EXPECT_EQ(parallel.prim_index, serial.prim_index);
+                EXPECT_EQ(parallel.depth, serial.depth);
+            }
+        }
+    }
+}
+
 TEST(Bvh, BuildTimePrinted) {
     // Speed is measured, not asserted: a loaded CI machine must not fail this.
     std::vector<Aabb> prims = random_triangles(100000, 0.005f, 13);
     Bvh bvh = build_bvh(prims);
     EXPECT_GT(bvh.build_seconds, 0.0);
-    std::printf("100k random triangles: %.1f ms, %zu nodes, depth %u, SAH cost %.3f\n",
-                1e3 * bvh.build_seconds, bvh.nodes.size(), bvh.depth, bvh.sah_cost);
+    BvhOptions one;
+    one.threads = 1;
+    Bvh serial = build_bvh(prims, one);
+    std::printf("100k random triangles: %.1f ms (%.1f ms on one thread), %zu nodes, depth %u, "
+                "SAH cost %.3f\n",
+                1e3 * bvh.build_seconds, 1e3 * serial.build_seconds, bvh.nodes.size(), bvh.depth,
+                bvh.sah_cost);
 }
 
 } // namespace
