@@ -3,8 +3,9 @@
 // A map (--env; host/render/environment.cpp builds the tables): pixels piecewise constant
 // (nearest lookups), sampled in proportion to luminance x sin(theta) by a marginal cdf over
 // rows and a conditional cdf per row, pdf over the square / (2 pi^2 sin(theta)) per solid
-// angle (pbrt-v3 14.2.4). Directions follow Mitsuba 3's envmap (docs/conventions.md,
-// "Background"): u = 0 towards -Z, u = 1/4 towards +X, v = 0 at +Y.
+// angle (pbrt-v3 14.2.4). Directions as DESIGN.md puts them (docs/conventions.md,
+// "Background"): row 0 (v = 0) at +Y, the centre column (u = 1/2) down -Z, u = 3/4 towards +X
+// (Mitsuba 3's envmap turned half a turn about +Y).
 // Uniform (the background), compiled in where it is the scene's only light, with
 // --sample-background on, or with DRT_ALL_FEATURES (beside other lights flatten() leaves it to
 // BSDF sampling, whose cosine density is already the best for it): directions cosine-weighted
@@ -31,9 +32,9 @@ vec3 env_to_world(vec3 d) {
     return vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
 }
 
-// The map pixel around local direction d: u = atan2(x, -z) / 2 pi in [0, 1), v = theta / pi.
+// The map pixel around local direction d: u = atan2(-x, z) / 2 pi in [0, 1), v = theta / pi.
 uint env_pixel(vec3 d) {
-    float u = atan(d.x, -d.z) * (0.5 / PI);
+    float u = atan(-d.x, d.z) * (0.5 / PI);
     u = u < 0.0 ? u + 1.0 : u;
     float v = acos(clamp(d.y, -1.0, 1.0)) * (1.0 / PI);
     uint i = min(uint(max(u, 0.0) * float(globals.env_width)), globals.env_width - 1u);
@@ -101,7 +102,7 @@ LightSample sample_environment(vec3 n, inout Sampler s) {
     float theta = PI * v;
     float phi = 2.0 * PI * uu;
     float sin_theta = sin(theta);
-    ls.dir = env_to_world(vec3(sin_theta * sin(phi), cos(theta), -sin_theta * cos(phi)));
+    ls.dir = env_to_world(vec3(-sin_theta * sin(phi), cos(theta), sin_theta * cos(phi)));
     // The pixel sampled, not a lookup of ls.dir: the density is exactly that pixel's.
     vec4 t = env_texel(j * w + i);
     ls.radiance = t.rgb;

@@ -26,8 +26,8 @@ Conventions of the conversion (docs/conventions.md on drt's side, Mitsuba 3's pl
 - environment map (env: a function of the unit direction, sampled into a W x H
   latitude-longitude EXR per renderer, at the directions where each puts its pixel centres:
   Mitsuba's rows run pole to pole, drt's are centred in their bands, see env_pixels) -> drt
-  `--env FILE --env-rotate DEG`, Mitsuba `envmap` with to_world = rotate(+Y, DEG) (the same
-  directions otherwise: docs/conventions.md, "Background"; drt's lookups are nearest,
+  `--env FILE --env-rotate DEG`, Mitsuba `envmap` with to_world = rotate(+Y, DEG) (drt's
+  centre column looks down -Z, Mitsuba's first: docs/conventions.md, "Background"; drt's lookups are nearest,
   Mitsuba's bilinear, so the sky is smooth);
 - a moving sphere (moving_sphere: centre linear from c0 at t = 0 to c1 at t = 1, glTF
   translation keys, camera shutter in extras) has no Mitsuba 3 equivalent (no animated
@@ -152,13 +152,16 @@ class Scene:
             g.background(self.background)
         g.write(path)
 
-    # ---- the environment map (both renderers read the same file) ------------------------
+    # ---- the environment map (each renderer its own file of the same sky) ----------------
     def env_pixels(self, renderer="drt"):
         """The map as rows of (r, g, b), row 0 at the top, each pixel the radiance at the
-        direction where `renderer` puts the pixel's centre: phi = 2 pi (i + 0.5) / W from -Z
-        towards +X for both; theta = pi (j + 0.5) / H from +Y for drt (and pbrt), but
-        pi j / (H - 1) for Mitsuba's envmap, whose rows run from pole to pole (measured: its
-        eval at v returns row v (H - 1)). So each renderer sees the same sky function."""
+        direction where `renderer` puts the pixel's centre. phi = 2 pi (i + 0.5) / W: drt's
+        d = (-sin theta sin phi, cos theta, sin theta cos phi) (DESIGN.md: the centre column
+        looks down -Z, u = 3/4 towards +X), Mitsuba's envmap d = (sin theta sin phi, cos theta,
+        -sin theta cos phi) (u = 0 down -Z, half a turn from drt's). theta = pi (j + 0.5) / H
+        from +Y for drt (and pbrt), but pi j / (H - 1) for Mitsuba's, whose rows run from pole
+        to pole (measured: its eval at v returns row v (H - 1)). So each renderer sees the same
+        sky function."""
         e = self.env
         rows = []
         for j in range(e["height"]):
@@ -167,8 +170,9 @@ class Scene:
             row = []
             for i in range(e["width"]):
                 phi = 2.0 * math.pi * (i + 0.5) / e["width"]
-                d = (math.sin(theta) * math.sin(phi), math.cos(theta),
-                     -math.sin(theta) * math.cos(phi))
+                flip = -1.0 if renderer == "drt" else 1.0
+                d = (flip * math.sin(theta) * math.sin(phi), math.cos(theta),
+                     -flip * math.sin(theta) * math.cos(phi))
                 row.append(tuple(e["fn"](d)))
             rows.append(row)
         return rows

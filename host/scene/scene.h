@@ -149,8 +149,9 @@ struct Camera {
 
 // An equirectangular environment map (--env; docs/conventions.md, "Background"): pixel (i, j),
 // row 0 at the top, is the radiance around the local direction of u = (i + 0.5) / width,
-// v = (j + 0.5) / height, theta = pi v from +Y, phi = 2 pi u with u = 0 towards -Z and
-// u = 1/4 towards +X (Mitsuba 3's `envmap`); world = R_y(rotation) local.
+// v = (j + 0.5) / height, theta = pi v from +Y, phi = 2 pi u with the centre column u = 1/2
+// towards -Z and u = 3/4 towards +X (DESIGN.md; Mitsuba 3's `envmap` turned half a turn about
+// +Y); world = R_y(rotation) local.
 struct EnvironmentMap {
     uint32_t width = 0; // 0: none
     uint32_t height = 0;

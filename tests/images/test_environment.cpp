@@ -83,29 +83,74 @@ TEST(Environment, HemisphereMapLightsATiltedPlaneByItsSkyViewFactor) {
     }
 }
 
-TEST(Environment, CameraRaysSeeTheMapInMitsubasDirectionsAndRotation) {
+TEST(Environment, TheMapsCentreColumnLooksDownMinusZ) {
+    // DESIGN.md: "row 0 is +Y up, the map's centre column looks down -Z". A map of three
+    // columns, red, green, blue, over two rows, the top one dimmer: unturned, a camera looking
+    // down -Z sees the centre column (u = 1/2, green); one looking towards +X sees u = 3/4
+    // (blue), towards -X u = 1/4 (red), so the map seen from inside is not mirrored (+X is to
+    // the right of a view down -Z); one looking straight up sees row 0.
+    EnvironmentMap m;
+    m.width = 3, m.height = 2;
+    const vec3 colours[3] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)};
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 3; ++i) m.radiance.push_back(colours[i] * (j == 0 ? 0.5f : 1.0f));
+    struct View {
+        const char* name;
+        vec3 forward, up, right;
+        vec3 expected;
+    };
+    const View views[] = {
+        {"down -Z", vec3(0, 0, -1), vec3(0, 1, 0), vec3(1, 0, 0), colours[1]},
+        {"towards +X", vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1), colours[2]},
+        {"towards -X", vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, 0, -1), colours[0]},
+        {"up", vec3(0, 1, 0), vec3(0, 0, 1), vec3(1, 0, 0), 0.5f * colours[1]},
+    };
+    for (const View& v : views) {
+        Scene s;
+        s.materials.push_back(diffuse(vec3(0.5f)));
+        s.environment = m;
+        s.camera = camera_at(vec3(0), 0.1f);
+        s.camera.forward = v.forward, s.camera.up = v.up, s.camera.right = v.right;
+        RenderSettings rs;
+        rs.width = rs.height = 5;
+        rs.spp = 4;
+        rs.max_bounces = 0;
+        Image im = render(s, rs);
+        // Pixel (2, 3) is the one below the view's centre: looking sideways its rays dip
+        // below the horizon, into row 1; looking up they stay in row 0 and lean towards -Z
+        // (the view's down), within 45 degrees: u = atan2(-x, z) / 2 pi in [3/8, 5/8], in the
+        // centre column.
+        EXPECT_EQ(pixel(im, 2, 3), v.expected) << v.name;
+    }
+}
+
+TEST(Environment, CameraRaysSeeTheMapWhereDesignPutsItAndTheRotation) {
     // A map of four columns: u in [0, 1/4) red, [1/4, 1/2) green, [1/2, 3/4) blue, the rest
-    // white; u = 0 looks down -Z and u grows towards +X (Mitsuba's envmap). Turned by alpha
-    // about +Y (world = R_y(alpha) local), the camera's -Z sees the local direction
-    // R_y(-alpha) (0, 0, -1) = (sin alpha, 0, -cos alpha), at u = atan2(x, -z) / 2 pi =
-    // alpha / 360: alpha = 45 + 90 c degrees puts column c's middle in the view's centre.
+    // white. DESIGN.md: the centre column (u = 1/2) looks down -Z; u = 3/4 towards +X
+    // (docs/conventions.md: local d = (-sin theta sin phi, cos theta, sin theta cos phi),
+    // phi = 2 pi u, so u = atan2(-x, z) / 2 pi). Turned by alpha about +Y (world = R_y(alpha)
+    // local), the camera's -Z sees the local direction R_y(-alpha) (0, 0, -1) =
+    // (sin alpha, 0, -cos alpha), at u = atan2(-sin alpha, -cos alpha) / 2 pi =
+    // 1/2 + alpha / 360 (mod 1): alpha = 45 + 90 c degrees puts the middle of column
+    // (c + 2) mod 4 in the view's centre, and alpha = -45 the middle of green, left of centre.
     EnvironmentMap m;
     m.width = 4, m.height = 2;
     const vec3 colours[4] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1), vec3(1, 1, 1)};
     for (int j = 0; j < 2; ++j)
         for (int i = 0; i < 4; ++i) m.radiance.push_back(colours[i]);
-    for (int c = 0; c < 4; ++c) {
+    for (int c = -1; c < 4; ++c) {
         Scene s;
         s.materials.push_back(diffuse(vec3(0.5f)));
         s.environment = m;
-        s.environment.rotation = (45.0f + 90.0f * c) * DEG; // u = 1/8 + c / 4: column c
+        s.environment.rotation = (45.0f + 90.0f * c) * DEG; // u = 5/8 + c / 4
         s.camera = camera_at(vec3(0), 0.1f);
         RenderSettings rs;
         rs.width = rs.height = 4;
         rs.spp = 4;
         rs.max_bounces = 0;
         Image im = render(s, rs);
-        EXPECT_EQ(pixel(im, 2, 2), colours[c]) << "column " << c;
+        const int column = (c + 2 + 4) % 4;
+        EXPECT_EQ(pixel(im, 2, 2), colours[column]) << "rotation " << 45 + 90 * c;
     }
 }
 

@@ -29,11 +29,11 @@ EnvironmentMap pattern_map(uint32_t w, uint32_t h, float rotation_deg) {
 }
 
 // The map pixel of world direction d, from docs/conventions.md's convention (not the
-// kernel's code): local = R_y(-rotation) d, u = atan2(x, -z) / 2 pi, v = acos(y) / pi.
+// kernel's code): local = R_y(-rotation) d, u = atan2(-x, z) / 2 pi, v = acos(y) / pi.
 uint32_t pixel_of(const EnvironmentMap& m, glm::vec3 d) {
     double c = std::cos(m.rotation), s = std::sin(m.rotation);
     double x = c * d.x - s * d.z, y = d.y, z = s * d.x + c * d.z;
-    double u = std::atan2(x, -z) / (2.0 * PI_D);
+    double u = std::atan2(-x, z) / (2.0 * PI_D);
     if (u < 0.0) u += 1.0;
     double v = std::acos(std::clamp(y / std::sqrt(x * x + y * y + z * z), -1.0, 1.0)) / PI_D;
     uint32_t i = std::min(uint32_t(u * m.width), m.width - 1);
