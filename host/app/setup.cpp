@@ -47,7 +47,8 @@ static EnvironmentMap load_environment_map(const Options& o) {
     return map;
 }
 
-// Anything that emits: an emissive material on a primitive, a punctual light, a background.
+// Anything that emits: an emissive material on a primitive, a punctual light, a background
+// brighter than black.
 static bool has_light(const Scene& s) {
     for (const Triangle& t : s.triangles)
         if (s.materials[t.material].emits()) return true;
@@ -58,8 +59,9 @@ static bool has_light(const Scene& s) {
 }
 
 // The environment options on a loaded scene (docs/conventions.md, "Background"). A scene with
-// no light at all, and no environment asked for, gets a white one of radiance 1, so that any
-// glTF asset shows (its authors meant it lit by whatever their viewer offers).
+// no light at all, no background of its own and no environment asked for gets a white one of
+// radiance 1, so that any glTF asset shows (its authors meant it lit by whatever their viewer
+// offers); one that says its background is black stays black, as DESIGN.md has it.
 static void apply_environment(const Options& o, Scene& scene) {
     if (o.background) scene.background = glm::vec3((*o.background)[0], (*o.background)[1],
                                                    (*o.background)[2]);
@@ -68,7 +70,7 @@ static void apply_environment(const Options& o, Scene& scene) {
         scene.background = glm::vec3(0.0f); // the map replaces it
         return;
     }
-    if (!o.background && !has_light(scene)) {
+    if (!o.background && !scene.background_given && !has_light(scene)) {
         scene.background = glm::vec3(1.0f);
         scene.warnings.push_back("the scene has no light: it is lit by a white environment of radiance 1 "
                  "(--background 0,0,0 keeps it black, --background R,G,B or --env MAP "

@@ -195,7 +195,9 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, ImageStore& imag
     const Rig rig = build_rig(m, parent, unknown, scene, warnings);
     const auto meshes =
         decode_meshes(m, unknown, order, scene.materials, options.max_triangles, warnings);
-    scene.background = read_background(m, scene_index);
+    const std::optional<glm::vec3> background = read_background(m, scene_index);
+    scene.background = background.value_or(glm::vec3(0.0f));
+    scene.background_given = background.has_value();
 
     const int cam_node = choose_camera(m, order, options.camera, scene, warnings);
     if (cam_node >= 0) read_lens(m, size_t(cam_node), scene.camera);

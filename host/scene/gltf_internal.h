@@ -222,6 +222,7 @@ int node_light(const Model& m, size_t i);
 void validate_lights(const Model& m, Warnings& warnings);
 PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
                             const std::string& where);
-glm::vec3 read_background(const Model& m, int s);
+// The scene's extras.drt.background, if it gives one (black included).
+std::optional<glm::vec3> read_background(const Model& m, int s);
 
 } // namespace drt::gltf

@@ -64,11 +64,11 @@ PunctualLight convert_light(const Model& m, size_t li, const glm::mat4& world,
     return out;
 }
 
-glm::vec3 read_background(const Model& m, int s) {
-    if (s < 0) return glm::vec3(0.0f);
+std::optional<glm::vec3> read_background(const Model& m, int s) {
+    if (s < 0) return std::nullopt;
     const std::string where = label("scene", m.scenes[size_t(s)].name, size_t(s));
     const Value* drt = drt_object(m.scenes[size_t(s)].extras, where);
-    if (!drt || !drt->Has("background")) return glm::vec3(0.0f);
+    if (!drt || !drt->Has("background")) return std::nullopt;
     const Value& b = drt->Get("background");
     glm::vec3 out(0.0f);
     bool ok = b.IsArray() && b.ArrayLen() == 3;

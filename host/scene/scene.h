@@ -180,6 +180,9 @@ struct Scene {
     uint32_t animated_nodes = 0;           // nodes moved by them
     std::vector<MotionTrack> motions;      // of the nodes that move while the shutter is open
     glm::vec3 background{0.0f}; // uniform radiance of rays that leave the scene
+    // Whether the file gave the background (extras.drt.background), black included: a scene
+    // that gives one is not lit by the white environment of a scene without light.
+    bool background_given = false;
     // Whether the uniform background is sampled by next-event estimation too
     // (--sample-background; flatten.cpp decides `Auto`, features.cpp says what it costs).
     BackgroundSampling sample_background = BackgroundSampling::Auto;

@@ -58,6 +58,29 @@ INSTANTIATE_TEST_SUITE_P(
         return n;
     });
 
+TEST(Cli, ABlackBackgroundTheSceneGivesIsNotTheWhiteEnvironment) {
+    // DESIGN.md: a scene with "no emitter, no punctual light, no background and no --env" is
+    // lit by a white environment of radiance 1, with one warning; a scene whose
+    // extras.drt.background says black has a background, and stays black. Empty scenes, so
+    // every pixel is the background: 1 without one, 0 with a black one, 0.25 with a grey one.
+    const std::vector<std::pair<std::string, float>> cases = {
+        {"", 1.0f}, {R"(,"extras":{"drt":{"background":[0,0,0]}})", 0.0f},
+        {R"(,"extras":{"drt":{"background":[0.25,0.25,0.25]}})", 0.25f}};
+    for (const auto& [extras, expected] : cases) {
+        SCOPED_TRACE(extras.empty() ? "no background" : extras);
+        std::string scene = cli_scratch("background.gltf"), out = cli_scratch("background.exr");
+        std::ofstream(scene) << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[])"
+                             << extras << "}]}\n";
+        fs::remove(out);
+        CliRun r = run_drt("render " + scene + " --spp 1 --width 4 --height 4 --out " + out);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(r.err.find("no light") != std::string::npos, expected == 1.0f) << r.err;
+        Image im = read_exr(out);
+        for (size_t i = 0; i < im.rgba.size(); i += 4)
+            ASSERT_EQ(im.rgba[i], expected) << "pixel " << i / 4;
+    }
+}
+
 TEST(Cli, IgnoredFeaturesAreWarnedOnOneLine) {
     std::string out = cli_scratch("skinned.exr");
     CliRun r = run_drt("render " + data + "valid/SimpleSkin.gltf --spp 1 --width 8 --out " + out);
