@@ -170,11 +170,12 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
     return sh;
 }
 
-// Direct light at a vertex whose lobe is diffuse or fuzzy metal: LIGHT_SAMPLES area-light
-// samples, one environment sample (when the environment emits) and every punctual light, each
-// with a shadow ray. Both lobes sample their directions with weight = albedo, so
-// f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
-// diffuse, fuzz_pdf about the mirror direction for metal (materials.glsl). n is the shading
+// Direct light at a vertex whose lobe is diffuse, fuzzy metal or rough glass: LIGHT_SAMPLES
+// area-light samples, one environment sample (when the environment emits) and every punctual
+// light, each with a shadow ray. Diffuse and metal sample their directions with weight =
+// albedo, so f cos = albedo * pdf_b for the lobe's own density pdf_b: cos / pi for
+// diffuse, fuzz_pdf about the mirror direction for metal (materials.glsl); rough glass says
+// its own (glass_pdf: either side of the surface, by reflection or refraction). n is the shading
 // normal and ng the geometric normal, both facing the viewer. With n light samples, MIS weighs
 // the light strategy by n * pdf (Veach 9.2.4). Directions are judged against the shading
 // normal alone, as Mitsuba 3 does (no geometric test; a metal direction below it is absorbed
@@ -184,8 +185,8 @@ SurfaceHit surface_at(Ray ray, Hit hit) {
 // throughput; with PAIR_SHADOWS the (only) sample's shadow ray is not traced here but left in
 // `later`, its light likewise before the throughput, which the caller applies to both.
 vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, vec3 mirror,
-                  float roughness, GuideCones guide, float time, uint from, inout Sampler s,
-                  inout uint rays, inout PendingShadow later) {
+                  bool glass, GlassLobe g, float roughness, GuideCones guide, float time,
+                  uint from, inout Sampler s, inout uint rays, inout PendingShadow later) {
     vec3 result = vec3(0.0);
     vec3 above = offset_ray(p, p_err, ng);
     vec3 below = offset_ray(p, p_err, -ng);
@@ -203,10 +204,20 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             else if (k < lit) ls = sample_environment(n, s);
             else ls = sample_punctual(k - lit, p, time);
             float cos_s = dot(n, ls.dir);
-            float bsdf_pdf = HAS_ROUGH_SPECULAR && metal ? fuzz_pdf(ls.dir, mirror, roughness)
-                                                         : max(cos_s, 0.0) / PI;
-            float f_cos = bsdf_pdf; // over albedo
-            if (HAS_GUIDING && !metal) bsdf_pdf = guided_pdf(guide, n, ls.dir);
+            vec3 f_cos;     // toward the light
+            float bsdf_pdf; // of the lobe's own sampling, toward the light
+            bool side;      // whether the lobe scatters to the light's side of the surface
+            if (HAS_GLASS && HAS_ROUGH_SPECULAR && glass) {
+                // Rough glass reaches both sides, by reflection or refraction (materials.glsl).
+                bsdf_pdf = glass_pdf(g, roughness, n, ls.dir, f_cos);
+                side = true;
+            } else {
+                bsdf_pdf = HAS_ROUGH_SPECULAR && metal ? fuzz_pdf(ls.dir, mirror, roughness)
+                                                       : max(cos_s, 0.0) / PI;
+                f_cos = albedo * bsdf_pdf;
+                if (HAS_GUIDING && !metal) bsdf_pdf = guided_pdf(guide, n, ls.dir);
+                side = cos_s > 0.0;
+            }
             float weight = 1.0; // punctual: a delta light, no MIS
             if (k < area)
                 weight = power_heuristic(float(LIGHT_SAMPLES) * ls.pdf, bsdf_pdf) /
@@ -216,9 +227,9 @@ vec3 direct_light(vec3 p, vec3 p_err, vec3 n, vec3 ng, vec3 albedo, bool metal, 
             bool usable = k < area ? ls.pdf > 0.0
                           : k < lit ? ls.pdf > 0.0 && max3(ls.radiance) > 0.0
                                     : max3(ls.radiance) > 0.0;
-            if (usable && cos_s > 0.0 && bsdf_pdf > 0.0) {
+            if (usable && side && bsdf_pdf > 0.0) {
                 rays++;
-                vec3 L = albedo * f_cos * ls.radiance * weight;
+                vec3 L = f_cos * ls.radiance * weight;
                 TraceRay r;
                 if (!shadow_ray(dot(ng, ls.dir) > 0.0 ? above : below, p, ls, time, from, r)) {
                     result += L;
@@ -330,13 +341,19 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     // The targets' cones, for next-event estimation's MIS and for the bounce alike.
     GuideCones guide = no_guide();
     if (HAS_GUIDING && !glass && !metal) guide = guide_cones(sh.p, nv);
-    // Next-event estimation wherever the lobe has a density: diffuse and rough metal. A
-    // perfect mirror and glass are followed along their sampled direction only. One call
-    // site for both lobes (bindings.glsl, "Loops on lavapipe").
-    if (!glass && (!metal || m.roughness > 0.0)) {
-        path.L += path.beta * direct_light(sh.p, sh.p_err, nv, ng, m.base_color.rgb, metal,
-                                           mirror, m.roughness, guide, ray.time, hit.prim, s,
-                                           rays, path.shadow);
+    // Glass's reflection and refraction at the shading normal on the incoming side.
+    GlassLobe g = GlassLobe(0.0, vec3(0.0), vec3(0.0), vec3(0.0), 1.0);
+    if (glass) g = glass_lobe(m, ray.dir, ns, front);
+    bool rough_glass = HAS_GLASS && HAS_ROUGH_SPECULAR && glass && m.roughness > 0.0;
+    // Next-event estimation wherever the lobe has a density: diffuse, rough metal and rough
+    // glass (a point light is reached by nothing else). A perfect mirror and smooth glass are
+    // followed along their sampled direction only. One call site for every lobe
+    // (bindings.glsl, "Loops on lavapipe").
+    vec3 n_lobe = rough_glass ? ns : nv;
+    if ((!glass && (!metal || m.roughness > 0.0)) || rough_glass) {
+        path.L += path.beta * direct_light(sh.p, sh.p_err, n_lobe, ng, m.base_color.rgb, metal,
+                                           mirror, rough_glass, g, m.roughness, guide,
+                                           ray.time, hit.prim, s, rays, path.shadow);
         path.shadow.L *= path.beta;
     }
     // The direction's numbers, after next-event estimation's, for whichever lobe.
@@ -347,9 +364,11 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
     bool scattered;
     if (glass) {
         float unscale;
-        scattered = scatter_glass(m, ray.dir, ns, front, u, dir, weight, unscale);
+        scattered = scatter_glass(g, m.roughness, ns, u, dir, weight, unscale);
         path.eta_scale *= unscale;
-        path.specular = true;
+        path.specular = !rough_glass;
+        vec3 f_cos;
+        if (rough_glass) path.prev_pdf = glass_pdf(g, m.roughness, ns, dir, f_cos);
     } else if (metal) {
         scattered = scatter_metal(m, ray.dir, nv, u, dir, weight);
         path.specular = m.roughness <= 0.0;
@@ -388,7 +407,7 @@ void path_vertex(inout Path path, inout Sampler s, inout uint rays) {
         return;
     }
     path.prev_p = sh.p;
-    path.prev_n = nv;
+    path.prev_n = n_lobe;
     path.from = hit.prim;
     // Leave on the side the new direction goes: transmission crosses the surface.
     path.ray.origin = offset_ray(sh.p, sh.p_err, dot(dir, ng) > 0.0 ? ng : -ng);

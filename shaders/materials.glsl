@@ -101,22 +101,55 @@ bool scatter_metal(Material m, vec3 wo, vec3 ns, BsdfNumbers u, out vec3 dir, ou
     return fuzz(reflect(wo, ns), m.roughness, ns, u, dir);
 }
 
-// Glass: `entering` says the ray arrives from outside (the geometric normal's side). Reflection
-// with the Fresnel probability, else refraction; one fuzz() for both (one copy of its code).
-// `unscale` undoes the radiance's (eta_i/eta_t)^2 for Russian roulette (integrate.glsl).
-bool scatter_glass(Material m, vec3 wo, vec3 ns, bool entering, BsdfNumbers u, out vec3 dir,
-                   out vec3 weight, out float unscale) {
+// The glass lobe at a vertex, for the incoming direction wo and the shading normal ns facing
+// it: `entering` says the ray arrives from outside (the geometric normal's side). Reflection
+// about ns with Fresnel's probability f, untinted; else refraction along t, weighted by the
+// tint times (eta_i/eta_t)^2; `unscale` undoes that factor for Russian roulette (integrate.glsl).
+struct GlassLobe {
+    float f;
+    vec3 r;
+    vec3 t;
+    vec3 tint;
+    float unscale;
+};
+
+GlassLobe glass_lobe(Material m, vec3 wo, vec3 ns, bool entering) {
     float n_i = entering ? 1.0 : m.ior;
     float n_t = entering ? m.ior : 1.0;
     float cos_i = clamp(-dot(wo, ns), 0.0, 1.0);
     float cos_t;
-    float f = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
-    bool reflected = u.lobe < f;
+    GlassLobe g;
+    g.f = fresnel_dielectric(cos_i, n_i, n_t, cos_t);
     float eta = n_i / n_t;
-    vec3 t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
-    weight = reflected ? vec3(1.0) : m.base_color.rgb * (eta * eta);
-    unscale = reflected ? 1.0 : 1.0 / (eta * eta);
-    return fuzz(reflected ? reflect(wo, ns) : t, m.roughness, reflected ? ns : -ns, u, dir);
+    g.r = reflect(wo, ns);
+    g.t = normalize(eta * wo + (eta * cos_i - cos_t) * ns);
+    g.tint = m.base_color.rgb * (eta * eta);
+    g.unscale = 1.0 / (eta * eta);
+    return g;
+}
+
+// Glass: reflection with the Fresnel probability, else refraction; one fuzz() for both (one
+// copy of its code), kept on the side of ns it goes to.
+bool scatter_glass(GlassLobe g, float roughness, vec3 ns, BsdfNumbers u, out vec3 dir,
+                   out vec3 weight, out float unscale) {
+    bool reflected = u.lobe < g.f;
+    weight = reflected ? vec3(1.0) : g.tint;
+    unscale = reflected ? 1.0 : g.unscale;
+    return fuzz(reflected ? g.r : g.t, roughness, reflected ? ns : -ns, u, dir);
+}
+
+// Rough glass toward direction d, for next-event estimation: scatter_glass() reaches a
+// direction above ns by reflection alone (density f fuzz_pdf about r, weight 1) and one below
+// by refraction alone ((1 - f) fuzz_pdf about t, weight tint), so f cos there is that
+// density times the weight, and the density is that branch's (what each branch's samples
+// are weighed by; a branch's absorbed directions contribute nothing either way). 0 below
+// under total internal reflection (f = 1).
+float glass_pdf(GlassLobe g, float roughness, vec3 ns, vec3 d, out vec3 f_cos) {
+    bool above = dot(d, ns) > 0.0;
+    float pdf = above ? g.f * fuzz_pdf(d, g.r, roughness)
+                      : (1.0 - g.f) * fuzz_pdf(d, g.t, roughness);
+    f_cos = above ? vec3(pdf) : g.tint * pdf;
+    return pdf;
 }
 
 #endif

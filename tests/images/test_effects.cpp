@@ -316,6 +316,115 @@ TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
     EXPECT_NEAR(mean_red(im, 4, 4, 12, 12), 1.0, 0.01);
 }
 
+Material rough_glass(float roughness) {
+    Material m;
+    m.base_color = vec3(0.9f);
+    m.metallic = 0.0f;
+    m.roughness = roughness;
+    m.transmission = 1.0f;
+    m.ior = 1.5f;
+    return m;
+}
+
+TEST(Glass, RoughGlassNextEventEstimationAgreesWithBsdfSampling) {
+    // Rough glass has an evaluable density on either side (materials.glsl glass_pdf: the
+    // reflected branch's above the surface, the refracted one's below), so drt samples lights
+    // from it and weighs both strategies by MIS, as for rough metal. A glass floor between two
+    // sphere lights, one above it (seen reflected) and one below (seen through it, the
+    // radiance scaled by tint / ior^2 on the way in): both estimators are unbiased, so the
+    // image mean with next-event estimation must match BSDF sampling alone within the noise
+    // across seeds, and be less noisy. A wrong density on either side, or emitters hit after
+    // a rough glass bounce counted without their MIS weight, biases the first and fails here.
+    Scene s = metal_floor_under_sphere_light(0.9f, 0.4f, 0.3f, 10.0f, 0.8f);
+    s.materials[0] = rough_glass(0.4f);
+    s.spheres.push_back({vec3(0.4f, -0.8f, -2.5f), 0.3f, 1, 0});
+    RenderSettings rs;
+    rs.width = rs.height = 24;
+    rs.spp = 64;
+    rs.max_bounces = 1;
+    SeedStats st[2];
+    for (uint32_t nee : {0u, 1u}) {
+        rs.light_samples = nee;
+        st[nee] = seed_stats(s, rs, 6, 10);
+        std::printf("[ glass nee ] light samples %u: image mean %.5f +- %.5f, pixel variance "
+                    "%.3g\n", nee, st[nee].image_mean, st[nee].standard_error,
+                    st[nee].mean_pixel_variance);
+    }
+    const double sigma = std::hypot(st[0].standard_error, st[1].standard_error);
+    EXPECT_GT(st[1].image_mean, 0.01);
+    EXPECT_LT(sigma, 0.05 * st[1].image_mean) << "too noisy to tell a bias";
+    EXPECT_NEAR(st[1].image_mean, st[0].image_mean, 4.0 * sigma);
+    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / 2.0);
+}
+
+TEST(PunctualLights, RoughGlassShowsPointLightsThroughItsLobes) {
+    // A point light is reached by next-event estimation alone, so a rough glass sheet shows a
+    // light above it where its reflected lobe has density and one below it where its refracted
+    // lobe has: towards the eye, F fuzz_pdf(l, R) I / d^2 for the light above and
+    // (1 - F) tint / ior^2 fuzz_pdf(l, T) I / d^2 for the one below (scatter_glass() takes
+    // reflection with Fresnel's F, weight 1, and refraction with 1 - F, weight tint / ior^2;
+    // pbrt-v3 8.2), F the exact dielectric Fresnel reflectance at the eye's angle, R the mirror
+    // and T the refracted direction (Snell), fuzz_pdf the ball's volume along l (as for rough
+    // metal above), all here in double precision. Regular sampling at 1 spp evaluates it at
+    // each pixel's centre; nothing else lights the sheet.
+    Scene s;
+    s.materials.push_back(rough_glass(0.5f));
+    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
+    PunctualLight above, below;
+    above.position = vec3(-0.3f, 3.0f, 0.2f);
+    above.intensity = vec3(20.0f);
+    below.position = vec3(0.2f, -0.8f, -0.1f);
+    below.intensity = vec3(3.0f);
+    s.punctual_lights = {above, below};
+    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f)); // sheet [-1, 1]^2
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 1;
+    rs.max_bounces = 1;
+    rs.sampler = gpu::SAMPLER_REGULAR;
+    Image im = render(s, rs);
+    auto pdf = [](dvec3 d, dvec3 r, double rough) {
+        dvec3 c = glm::cross(d, r);
+        double b = glm::dot(d, r), disc = rough * rough - glm::dot(c, c);
+        if (disc <= 0) return 0.0;
+        double t1 = b + std::sqrt(disc), t0 = std::max(b - std::sqrt(disc), 0.0);
+        double volume = 4.0 / 3.0 * glm::pi<double>() * rough * rough * rough;
+        return t1 <= 0 ? 0.0 : (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * volume);
+    };
+    const double eta = 1.0 / 1.5;
+    int lit_above = 0, lit_below = 0;
+    for (uint32_t j = 0; j < 16; ++j)
+        for (uint32_t i = 0; i < 16; ++i) {
+            dvec3 p(2.0 * (i + 0.5) / 16.0 - 1.0, 0.0, -(1.0 - 2.0 * (j + 0.5) / 16.0));
+            dvec3 n(0, 1, 0);
+            dvec3 wo = glm::normalize(p - dvec3(0, 1, 0));
+            double cos_i = -glm::dot(wo, n);
+            double cos_t = std::sqrt(1.0 - eta * eta * (1.0 - cos_i * cos_i));
+            double rs_ = (cos_i - 1.5 * cos_t) / (cos_i + 1.5 * cos_t);
+            double rp = (1.5 * cos_i - cos_t) / (1.5 * cos_i + cos_t);
+            double F = 0.5 * (rs_ * rs_ + rp * rp);
+            dvec3 r = glm::reflect(wo, n);
+            dvec3 t = glm::normalize(eta * wo + (eta * cos_i - cos_t) * n);
+            double want = 0.0, from_above = 0.0, from_below = 0.0;
+            for (const PunctualLight* l : {&above, &below}) {
+                dvec3 to = dvec3(l->position) - p;
+                double d2 = glm::dot(to, to);
+                dvec3 dir = to / std::sqrt(d2);
+                double f_cos = dir.y > 0 ? F * pdf(dir, r, 0.5)
+                                         : (1.0 - F) * 0.9 * eta * eta * pdf(dir, t, 0.5);
+                (l == &above ? from_above : from_below) = f_cos * l->intensity.x / d2;
+            }
+            want = from_above + from_below;
+            EXPECT_NEAR(pixel(im, i, j).x, want, 2e-4 + 2e-3 * want) << i << "," << j;
+            lit_above += from_above > 0.0;
+            lit_below += from_below > 0.0;
+        }
+    EXPECT_GT(lit_above, 10); // both lobes reach the image ...
+    EXPECT_GT(lit_below, 10);
+    EXPECT_LT(lit_above, 256); // ... and their edges are in it
+    EXPECT_LT(lit_below, 256);
+}
+
 // ---- Motion blur ----------------------------------------------------------------------------
 
 TEST(MotionBlur, MovingSphereLeavesItsTimeAveragedCoverage) {
