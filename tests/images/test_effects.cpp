@@ -269,14 +269,11 @@ TEST(Metal, RoughMetalNeverReflectsMoreThanSmooth) {
     EXPECT_LT(mean_red(rough, 0, 0, 16, 16), mean_red(smooth, 0, 0, 16, 16) - 0.01);
 }
 
-TEST(Metal, RoughMetalNextEventEstimationAgreesWithBsdfSampling) {
-    // Rough metal has an evaluable density (materials.glsl fuzz_pdf), so drt samples lights
-    // from it and weighs both strategies by MIS. Both estimators are unbiased, so the image of
-    // a sphere light reflected in a rough metal floor must have the same mean with next-event
-    // estimation (--light-samples 1) as with BSDF sampling alone (0), within the noise measured
-    // across seeds; and the first must be far less noisy. A wrong pdf (off by a constant, or by
-    // the shape of the lobe) biases the first and fails here.
-    Scene s = metal_floor_under_sphere_light(0.9f, 0.5f, 0.3f, 10.0f, 0.8f);
+// A floor's image (24 x 24, 64 spp, one bounce) with next-event estimation (--light-samples 1)
+// and with BSDF sampling alone (0), over six seeds each: both estimators are unbiased, so the
+// image means agree within the noise across seeds, and next-event estimation's pixels are at
+// least `gain` times less noisy.
+void expect_nee_agrees_with_bsdf(const Scene& s, const char* name, double gain) {
     RenderSettings rs;
     rs.width = rs.height = 24;
     rs.spp = 64;
@@ -285,15 +282,26 @@ TEST(Metal, RoughMetalNextEventEstimationAgreesWithBsdfSampling) {
     for (uint32_t nee : {0u, 1u}) {
         rs.light_samples = nee;
         st[nee] = seed_stats(s, rs, 6, 10);
-        std::printf("[ metal nee ] light samples %u: image mean %.5f +- %.5f, pixel variance "
-                    "%.3g\n", nee, st[nee].image_mean, st[nee].standard_error,
+        std::printf("[ %s nee ] light samples %u: image mean %.5f +- %.5f, pixel variance "
+                    "%.3g\n", name, nee, st[nee].image_mean, st[nee].standard_error,
                     st[nee].mean_pixel_variance);
     }
     const double sigma = std::hypot(st[0].standard_error, st[1].standard_error);
     EXPECT_GT(st[1].image_mean, 0.01); // the light is seen in the floor
     EXPECT_LT(sigma, 0.05 * st[1].image_mean) << "too noisy to tell a bias";
     EXPECT_NEAR(st[1].image_mean, st[0].image_mean, 4.0 * sigma);
-    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / 4.0);
+    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / gain);
+}
+
+TEST(Metal, RoughMetalNextEventEstimationAgreesWithBsdfSampling) {
+    // Rough metal has an evaluable density (materials.glsl fuzz_pdf), so drt samples lights
+    // from it and weighs both strategies by MIS. Both estimators are unbiased, so the image of
+    // a sphere light reflected in a rough metal floor must have the same mean with next-event
+    // estimation (--light-samples 1) as with BSDF sampling alone (0), within the noise measured
+    // across seeds; and the first must be far less noisy. A wrong pdf (off by a constant, or by
+    // the shape of the lobe) biases the first and fails here.
+    expect_nee_agrees_with_bsdf(metal_floor_under_sphere_light(0.9f, 0.5f, 0.3f, 10.0f, 0.8f),
+                                "metal", 4.0);
 }
 
 TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
@@ -314,6 +322,35 @@ TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
     Image im = render(furnace_sphere(m), rs);
     expect_finite(im);
     EXPECT_NEAR(mean_red(im, 4, 4, 12, 12), 1.0, 0.01);
+}
+
+// The density of normalize(r + rough * a uniform point in the unit ball) at direction d, r
+// unit: the ball's volume along d, (t1^3 - t0^3) / (4 pi rough^3) over the chord [t0, t1] of
+// the ray from the origin through the ball B(r, rough) (materials.glsl fuzz_pdf), in double.
+double fuzz_density(dvec3 d, dvec3 r, double rough) {
+    dvec3 c = glm::cross(d, r);
+    double b = glm::dot(d, r), disc = rough * rough - glm::dot(c, c);
+    if (disc <= 0) return 0.0;
+    double t1 = b + std::sqrt(disc), t0 = std::max(b - std::sqrt(disc), 0.0);
+    double volume = 4.0 / 3.0 * glm::pi<double>() * rough * rough * rough;
+    return t1 <= 0 ? 0.0 : (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * volume);
+}
+
+// A sheet of material m at y = 0 under (or over) point lights, seen straight down from
+// (0, 1, 0) over [-1, 1]^2, 16 x 16 pixels, one regular sample each (the pixel's centre), one
+// bounce: what the sheet shows of the lights by next-event estimation alone.
+Image sheet_under_point_lights(const Material& m, const std::vector<PunctualLight>& lights) {
+    Scene s;
+    s.materials.push_back(m);
+    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
+    s.punctual_lights = lights;
+    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f));
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 1;
+    rs.max_bounces = 1;
+    rs.sampler = gpu::SAMPLER_REGULAR;
+    return render(s, rs);
 }
 
 Material rough_glass(float roughness) {
@@ -338,23 +375,7 @@ TEST(Glass, RoughGlassNextEventEstimationAgreesWithBsdfSampling) {
     Scene s = metal_floor_under_sphere_light(0.9f, 0.4f, 0.3f, 10.0f, 0.8f);
     s.materials[0] = rough_glass(0.4f);
     s.spheres.push_back({vec3(0.4f, -0.8f, -2.5f), 0.3f, 1, 0});
-    RenderSettings rs;
-    rs.width = rs.height = 24;
-    rs.spp = 64;
-    rs.max_bounces = 1;
-    SeedStats st[2];
-    for (uint32_t nee : {0u, 1u}) {
-        rs.light_samples = nee;
-        st[nee] = seed_stats(s, rs, 6, 10);
-        std::printf("[ glass nee ] light samples %u: image mean %.5f +- %.5f, pixel variance "
-                    "%.3g\n", nee, st[nee].image_mean, st[nee].standard_error,
-                    st[nee].mean_pixel_variance);
-    }
-    const double sigma = std::hypot(st[0].standard_error, st[1].standard_error);
-    EXPECT_GT(st[1].image_mean, 0.01);
-    EXPECT_LT(sigma, 0.05 * st[1].image_mean) << "too noisy to tell a bias";
-    EXPECT_NEAR(st[1].image_mean, st[0].image_mean, 4.0 * sigma);
-    EXPECT_LT(st[1].mean_pixel_variance, st[0].mean_pixel_variance / 2.0);
+    expect_nee_agrees_with_bsdf(s, "glass", 2.0);
 }
 
 TEST(PunctualLights, RoughGlassShowsPointLightsThroughItsLobes) {
@@ -367,30 +388,12 @@ TEST(PunctualLights, RoughGlassShowsPointLightsThroughItsLobes) {
     // and T the refracted direction (Snell), fuzz_pdf the ball's volume along l (as for rough
     // metal above), all here in double precision. Regular sampling at 1 spp evaluates it at
     // each pixel's centre; nothing else lights the sheet.
-    Scene s;
-    s.materials.push_back(rough_glass(0.5f));
-    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
     PunctualLight above, below;
     above.position = vec3(-0.3f, 3.0f, 0.2f);
     above.intensity = vec3(20.0f);
     below.position = vec3(0.2f, -0.8f, -0.1f);
     below.intensity = vec3(3.0f);
-    s.punctual_lights = {above, below};
-    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f)); // sheet [-1, 1]^2
-    RenderSettings rs;
-    rs.width = rs.height = 16;
-    rs.spp = 1;
-    rs.max_bounces = 1;
-    rs.sampler = gpu::SAMPLER_REGULAR;
-    Image im = render(s, rs);
-    auto pdf = [](dvec3 d, dvec3 r, double rough) {
-        dvec3 c = glm::cross(d, r);
-        double b = glm::dot(d, r), disc = rough * rough - glm::dot(c, c);
-        if (disc <= 0) return 0.0;
-        double t1 = b + std::sqrt(disc), t0 = std::max(b - std::sqrt(disc), 0.0);
-        double volume = 4.0 / 3.0 * glm::pi<double>() * rough * rough * rough;
-        return t1 <= 0 ? 0.0 : (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * volume);
-    };
+    Image im = sheet_under_point_lights(rough_glass(0.5f), {above, below});
     const double eta = 1.0 / 1.5;
     int lit_above = 0, lit_below = 0;
     for (uint32_t j = 0; j < 16; ++j)
@@ -410,8 +413,8 @@ TEST(PunctualLights, RoughGlassShowsPointLightsThroughItsLobes) {
                 dvec3 to = dvec3(l->position) - p;
                 double d2 = glm::dot(to, to);
                 dvec3 dir = to / std::sqrt(d2);
-                double f_cos = dir.y > 0 ? F * pdf(dir, r, 0.5)
-                                         : (1.0 - F) * 0.9 * eta * eta * pdf(dir, t, 0.5);
+                double f_cos = dir.y > 0 ? F * fuzz_density(dir, r, 0.5)
+                                         : (1.0 - F) * 0.9 * eta * eta * fuzz_density(dir, t, 0.5);
                 (l == &above ? from_above : from_below) = f_cos * l->intensity.x / d2;
             }
             want = from_above + from_below;
@@ -601,28 +604,10 @@ TEST(PunctualLights, RoughMetalShowsAPointLightThroughItsLobeDensity) {
     // (t1^3 - t0^3) / (4 pi r^3) over the chord [t0, t1] of the ray from the origin through
     // the ball B(R, r) (materials.glsl fuzz_pdf), here in double precision. Regular sampling
     // at 1 spp evaluates it at each pixel's centre; nothing else lights the floor.
-    Scene s;
-    s.materials.push_back(metal(vec3(0.8f), 0.5f));
-    quad(s, vec3(-50, 0, 50), vec3(100, 0, 0), vec3(0, 0, -100), 0);
     PunctualLight point;
     point.position = vec3(0.3f, 1.5f, 0.2f);
     point.intensity = vec3(5.0f);
-    s.punctual_lights.push_back(point);
-    s.camera = camera_down(vec3(0, 1, 0), 2.0f * std::atan(1.0f)); // floor [-1, 1]^2
-    RenderSettings rs;
-    rs.width = rs.height = 16;
-    rs.spp = 1;
-    rs.max_bounces = 1;
-    rs.sampler = gpu::SAMPLER_REGULAR;
-    Image im = render(s, rs);
-    auto pdf = [](dvec3 d, dvec3 r, double rough) {
-        dvec3 c = glm::cross(d, r);
-        double b = glm::dot(d, r), disc = rough * rough - glm::dot(c, c);
-        if (disc <= 0) return 0.0;
-        double t1 = b + std::sqrt(disc), t0 = std::max(b - std::sqrt(disc), 0.0);
-        double volume = 4.0 / 3.0 * glm::pi<double>() * rough * rough * rough;
-        return t1 <= 0 ? 0.0 : (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * volume);
-    };
+    Image im = sheet_under_point_lights(metal(vec3(0.8f), 0.5f), {point});
     int lit = 0;
     double brightest = 0;
     for (uint32_t j = 0; j < 16; ++j)
@@ -633,7 +618,7 @@ TEST(PunctualLights, RoughMetalShowsAPointLightThroughItsLobeDensity) {
             dvec3 to = dvec3(point.position) - p;
             double d2 = glm::dot(to, to);
             dvec3 l = to / std::sqrt(d2);
-            double want = 0.8 * pdf(l, r, 0.5) * 5.0 / d2;
+            double want = 0.8 * fuzz_density(l, r, 0.5) * 5.0 / d2;
             EXPECT_NEAR(pixel(im, i, j).x, want, 2e-4 + 2e-3 * want) << i << "," << j;
             lit += want > 0.0;
             brightest = std::max(brightest, want);
