@@ -48,6 +48,19 @@ bool intersect_sphere_prim(Ray ray, uint prim, Sphere s, uint from, uint to, ino
     float t;
     if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, 0.0, hit.t, leaving, t))
         return false;
+    if (HAS_ALPHA) {
+        // A BLEND sphere passes the ray at each crossing on a coin of its own (textures.glsl):
+        // through the near one, the far one may still stop it.
+        float t_far;
+        bool far = intersect_sphere(ray.origin, ray.dir, s.center, s.radius, 0.0, hit.t, true,
+                                    t_far);
+        bool at_far = leaving || (far && t == t_far);
+        if (sphere_alpha_hole(s.material, prim, at_far, ray.origin, ray.dir)) {
+            if (at_far || !far || sphere_alpha_hole(s.material, prim, true, ray.origin, ray.dir))
+                return false;
+            t = t_far;
+        }
+    }
     hit.t = t;
     hit.prim = prim;
     hit.bary = vec2(0.0);

@@ -146,6 +146,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
             // Nearer root of the ray-sphere quadratic; the tangent point at the cone's rim.
             ls.dist = dc * cos_t - sqrt(max(0.0, r2 - dc2 * (1.0 - cos_t * cos_t)));
             ls.radiance = m.emission.rgb;
+            if (HAS_ALPHA) ls.radiance *= sphere_coverage(sp.material);
             ls.pdf = light.pick_probability / (2.0 * PI * one_minus_cos_cone(sin2_max));
         } else {
             // Inside: uniform by area; the inside is the back face.
@@ -157,6 +158,7 @@ LightSample sample_area_light(vec3 p, float time, inout Sampler s) {
             ls.dir = w / d;
             ls.dist = d;
             ls.radiance = m.emission.rgb;
+            if (HAS_ALPHA) ls.radiance *= sphere_coverage(sp.material);
             ls.pdf = light.pick_probability * sphere_pdf(sp, p, q);
         }
     }

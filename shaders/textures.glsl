@@ -162,17 +162,35 @@ float surface_alpha(uint material, uint prim, vec2 bary, float base_alpha) {
 // behind it: unbiased. The coin is a hash of the ray and the primitive, not of the sampler's
 // stream, so a ray's answer does not depend on which nodes traversal visits, and images stay
 // deterministic. OPAQUE: never.
-bool alpha_hole(uint material, uint prim, vec2 bary, vec3 origin, vec3 dir) {
-    uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
-    uint flags = d.x;
-    if ((flags & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) == 0u) return false;
-    float base_alpha = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 0u).w);
-    float a = surface_alpha(material, prim, bary, base_alpha);
-    if ((flags & MATERIAL_ALPHA_MASK) != 0u) return a < uintBitsToFloat(d.y);
+// The decision for coverage a: below the cutoff under MASK, a coin keyed by `key` and the ray
+// under BLEND.
+bool alpha_decides_hole(uvec4 d, float a, uint key, vec3 origin, vec3 dir) {
+    if ((d.x & MATERIAL_ALPHA_MASK) != 0u) return a < uintBitsToFloat(d.y);
     uvec3 o = floatBitsToUint(origin);
     uvec3 v = floatBitsToUint(dir);
-    float u = uint_to_unit(hash4(o.x ^ v.y, o.y ^ v.z, o.z ^ v.x, prim));
+    float u = uint_to_unit(hash4(o.x ^ v.y, o.y ^ v.z, o.z ^ v.x, key));
     return u >= a;
+}
+
+bool alpha_hole(uint material, uint prim, vec2 bary, vec3 origin, vec3 dir) {
+    uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
+    if ((d.x & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) == 0u) return false;
+    float base_alpha = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 0u).w);
+    return alpha_decides_hole(d, surface_alpha(material, prim, bary, base_alpha), prim, origin,
+                              dir);
+}
+
+// The same test for one of a sphere's two crossings of a ray (`far`: the one further along).
+// Spheres take no textures, so their coverage is the factor's alpha. A MASK sphere below its
+// cutoff is not loaded at all (host/scene/spheres.cpp): every ray would pass it. The far
+// crossing's key differs from the near one's in its low bits, which pcg4d's multiplies carry
+// upward into every bit (a top bit alone barely moves the hash: the two coins were correlated,
+// 0.66 for 0.7); bit 30 set keeps it off every primitive's own key (ids are below 2^26).
+bool sphere_alpha_hole(uint material, uint prim, bool far, vec3 origin, vec3 dir) {
+    uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
+    if ((d.x & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) == 0u) return false;
+    float a = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 0u).w);
+    return alpha_decides_hole(d, a, far ? prim ^ 0x5bd1e995u : prim, origin, dir);
 }
 
 // What a point of an emitter contributes to next-event estimation beyond its emission: its
@@ -184,6 +202,14 @@ float emitter_coverage(uint material, uint prim, vec2 bary) {
     float a = surface_alpha(material, prim, bary, base_alpha);
     if ((d.x & MATERIAL_ALPHA_MASK) != 0u) return a < uintBitsToFloat(d.y) ? 0.0 : 1.0;
     return a;
+}
+
+// A sphere light's coverage: BLEND's alpha (the probability that a ray from outside meets its
+// near side, or one from inside the side it aims at), 1 otherwise.
+float sphere_coverage(uint material) {
+    uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
+    if ((d.x & MATERIAL_ALPHA_BLEND) == 0u) return 1.0;
+    return uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 0u).w);
 }
 
 #endif

@@ -35,8 +35,8 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
         if ((m.transmission > 0.0f || m.metallic > 0.0f) && m.roughness > 0.0f)
             f |= gpu::FEATURE_ROUGH_SPECULAR;
     };
-    // Textures, normal maps and alpha tests only where a triangle's material has them (drt's
-    // spheres have no texture coordinates: their textures are ignored).
+    // Textures, normal maps and alpha tests where a triangle's material has them (drt's spheres
+    // have no texture coordinates: their textures are ignored; their alpha below).
     const bool attributes = !flat.uvs.empty() && !flat.material_textures.empty();
     for (size_t i = 0; i < flat.triangles.size(); ++i) {
         const uint32_t material = flat.triangles[i].material;
@@ -52,7 +52,12 @@ uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals)
             t.emissive.texture != gpu::NONE || c.c0 != white || c.c1 != white || c.c2 != white)
             f |= gpu::FEATURE_TEXTURES;
     }
-    for (const gpu::Sphere& s : flat.spheres) uses(s.material);
+    for (const gpu::Sphere& s : flat.spheres) {
+        uses(s.material);
+        // A BLEND sphere's coin at each crossing (bvh.glsl); MASK spheres below their cutoff are
+        // not loaded, and the rest are opaque.
+        if (flat.materials[s.material].flags & gpu::MATERIAL_ALPHA_BLEND) f |= gpu::FEATURE_ALPHA;
+    }
     if (!flat.spheres.empty()) f |= gpu::FEATURE_SPHERES;
     if (!flat.spheres.empty() && flat.triangles.empty()) f |= gpu::FEATURE_SPHERES_ONLY;
     if (!flat.lights.empty()) f |= gpu::FEATURE_AREA_LIGHTS;

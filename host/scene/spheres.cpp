@@ -49,6 +49,16 @@ void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motio
     sphere.radius = float(radius) * (len.x + len.y + len.z) / 3.0f;
     if (!all_finite(sphere.center) || !std::isfinite(sphere.radius))
         fail(where + ": sphere position or radius is not finite");
+    // alphaMode (docs/conventions.md, "Textures"): a sphere takes no texture, so its coverage is
+    // its factor's alpha everywhere. Under MASK below the cutoff every ray passes it: it is cut
+    // out whole, and not loaded. Under BLEND each of a ray's two crossings is a coin
+    // (shaders/bvh.glsl), and a light's sample is weighed by alpha; a double-sided emitter would
+    // also shine from its far side through the near one, which no light sample reaches.
+    const Material& mat = scene.materials[sphere.material];
+    if (mat.alpha_mode == AlphaMode::Mask && mat.alpha < mat.alpha_cutoff) return;
+    if (mat.alpha_mode == AlphaMode::Blend && mat.emits() && mat.double_sided)
+        fail(where + ": a double-sided emissive sphere with alphaMode BLEND is not supported "
+                     "(make it single-sided, or MASK or OPAQUE)");
     scene.bounds_lo = glm::min(scene.bounds_lo, sphere.center - sphere.radius);
     scene.bounds_hi = glm::max(scene.bounds_hi, sphere.center + sphere.radius);
     scene.spheres.push_back(sphere);

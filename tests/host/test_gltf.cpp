@@ -364,6 +364,20 @@ TEST(GltfGeometry, SphereErrorsNameTheNode) {
     EXPECT_ERROR_HAS("drt/sphere_nonuniform_scale.gltf", "uniform scale");
     EXPECT_ERROR_HAS("drt/sphere_bad_material.gltf", "material");
     EXPECT_ERROR_HAS("drt/sphere_negative_radius.gltf", "radius");
+    EXPECT_ERROR_HAS("drt/sphere_blend_emitter_double_sided.gltf", "node 'lantern'");
+    EXPECT_ERROR_HAS("drt/sphere_blend_emitter_double_sided.gltf", "BLEND");
+}
+
+TEST(GltfGeometry, AMaskedSphereBelowItsCutoffIsCutOutWhole) {
+    // DESIGN.md: "alphaMode MASK is a cutout for every ray". A sphere's coverage is its factor's
+    // alpha everywhere (spheres take no textures): 0.3 below the cutoff 0.5 leaves nothing of
+    // "cut"; "kept" (0.7) and the BLEND "veil" (0.3, stochastic) stay.
+    Scene s = load("drt/sphere_alpha.gltf");
+    ASSERT_EQ(s.spheres.size(), 2u);
+    EXPECT_EQ(sphere_of(s, 0), nullptr);
+    ASSERT_NE(sphere_of(s, 1), nullptr);
+    ASSERT_NE(sphere_of(s, 2), nullptr);
+    EXPECT_EQ(s.materials[sphere_of(s, 2)->material].alpha_mode, drt::AlphaMode::Blend);
 }
 
 // ---- Materials and background ------------------------------------------------------------------

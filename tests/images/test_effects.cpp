@@ -304,6 +304,18 @@ TEST(Metal, RoughMetalNextEventEstimationAgreesWithBsdfSampling) {
                                 "metal", 4.0);
 }
 
+TEST(Metal, ABlendedSphereLightIsSampledByItsCoverage) {
+    // A BLEND sphere light (alpha 0.4) over the rough metal floor: a ray from outside meets its
+    // near side with probability 0.4, so next-event estimation weighs its samples by 0.4
+    // (textures.glsl, sphere_coverage) and BSDF sampling hits it on the coin: the two must
+    // agree. Without the weight the first is 2.5 times too bright. (Its gain in noise is
+    // smaller than for an opaque light: the BSDF hits' MIS share keeps its coins.)
+    Scene s = metal_floor_under_sphere_light(0.9f, 0.5f, 0.3f, 10.0f, 0.8f);
+    s.materials[1].alpha = 0.4f;
+    s.materials[1].alpha_mode = AlphaMode::Blend;
+    expect_nee_agrees_with_bsdf(s, "blended light", 2.0);
+}
+
 TEST(Glass, SphereInAUniformEnvironmentConservesEnergy) {
     // A clear glass sphere (albedo 1, ior 1.5) under background 1: Fresnel splits but never
     // absorbs, and the (eta_i/eta_t)^2 radiance factors of entering and leaving cancel, so

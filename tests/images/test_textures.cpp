@@ -317,5 +317,24 @@ TEST(TexturedImages, BlendedQuadLetsOneMinusAlphaOfTheLightThrough) {
     EXPECT_EQ(im.rgba, again.rgba);
 }
 
+TEST(TexturedImages, ABlendedSpherePassesARayAtEachCrossingOnItsOwnCoin) {
+    // A black BLEND sphere (alpha 0.3) filling the view in front of a background of radiance 1:
+    // a camera ray crosses its surface twice and passes each crossing with probability 0.7 on
+    // a coin of its own (textures.glsl, sphere_alpha_hole), so it reaches the background with
+    // probability 0.7^2 = 0.49, and a hit on black returns nothing: the image's expectation is
+    // 0.49 (one coin for both crossings would give 0.7, an opaque sphere 0). Standard error
+    // sqrt(0.49 x 0.51 / 16384 samples) = 0.0039.
+    Scene s;
+    Material veil = diffuse(glm::vec3(0.0f));
+    veil.alpha = 0.3f;
+    veil.alpha_mode = AlphaMode::Blend;
+    s.materials = {diffuse(glm::vec3(0.8f)), veil};
+    s.spheres.push_back({glm::vec3(0.0f), 1.0f, 1, 0});
+    s.background = glm::vec3(1.0f);
+    s.camera = camera_at(glm::vec3(0, 0, 5), 0.1f); // the view is 0.5 wide at the sphere
+    const Image im = render(s, tiny(16, 64, 1));
+    EXPECT_NEAR(mean_red(im, 0, 0, 16, 16), 0.49, 4 * 0.0039);
+}
+
 } // namespace
 } // namespace drt::test

@@ -137,6 +137,28 @@ def spheres():
     b.scene([bad])
     write("sphere_negative_radius.gltf", b.finish())
 
+    # alphaMode on spheres: MASK below the cutoff (cut out whole), MASK above it, BLEND.
+    b = Builder()
+    b.doc["materials"] = [
+        {"name": "cut", "alphaMode": "MASK", "alphaCutoff": 0.5,
+         "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.3]}},
+        {"name": "kept", "alphaMode": "MASK", "alphaCutoff": 0.5,
+         "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.7]}},
+        {"name": "veil", "alphaMode": "BLEND",
+         "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.3]}}]
+    nodes = [b.node(name=n, translation=[2.0 * k, 0, 0],
+                    extras={"drt": {"sphere": {"radius": 0.5, "material": k}}})
+             for k, n in enumerate(["cut", "kept", "veil"])]
+    b.scene(nodes)
+    write("sphere_alpha.gltf", b.finish())
+
+    b = Builder()
+    b.doc["materials"] = [{"name": "glowing veil", "alphaMode": "BLEND", "doubleSided": True,
+                           "emissiveFactor": [1, 1, 1],
+                           "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.5]}}]
+    b.scene([b.node(name="lantern", extras={"drt": {"sphere": {"radius": 1, "material": 0}}})])
+    write("sphere_blend_emitter_double_sided.gltf", b.finish())
+
 
 def perspective(name, extras=None, aspect=1.5, yfov=0.8):
     lens = {"yfov": yfov, "aspectRatio": aspect, "znear": 0.1}
