@@ -32,19 +32,37 @@ void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motio
             fail(where + ": sphere material does not name an existing material");
         sphere.material = uint32_t(mat) + 1;
     }
-    // The radius scales with the node, which needs the same scale on every axis (no shear).
-    glm::vec3 c[3] = {glm::vec3(world[0]), glm::vec3(world[1]), glm::vec3(world[2])};
-    glm::vec3 len(glm::length(c[0]), glm::length(c[1]), glm::length(c[2]));
-    float top = std::max({len.x, len.y, len.z});
-    const float tol = 1e-4f * top;
-    bool uniform = std::abs(len.x - len.y) <= tol && std::abs(len.y - len.z) <= tol &&
-                   std::abs(len.x - len.z) <= tol && std::abs(glm::dot(c[0], c[1])) <= tol * top &&
-                   std::abs(glm::dot(c[1], c[2])) <= tol * top &&
-                   std::abs(glm::dot(c[0], c[2])) <= tol * top;
-    if (!uniform)
+    // The radius scales with the node, which needs the same scale on every axis (no shear),
+    // at the opening of the shutter and at every key of its motion through it (a scale that
+    // turns non-uniform while the shutter is open is as much an error).
+    auto scales = [](const glm::mat4& w) {
+        return glm::vec3(glm::length(glm::vec3(w[0])), glm::length(glm::vec3(w[1])),
+                         glm::length(glm::vec3(w[2])));
+    };
+    auto uniform = [&](const glm::mat4& w) {
+        glm::vec3 c[3] = {glm::vec3(w[0]), glm::vec3(w[1]), glm::vec3(w[2])};
+        glm::vec3 len = scales(w);
+        float top = std::max({len.x, len.y, len.z});
+        const float tol = 1e-4f * top;
+        return std::abs(len.x - len.y) <= tol && std::abs(len.y - len.z) <= tol &&
+               std::abs(len.x - len.z) <= tol && std::abs(glm::dot(c[0], c[1])) <= tol * top &&
+               std::abs(glm::dot(c[1], c[2])) <= tol * top &&
+               std::abs(glm::dot(c[0], c[2])) <= tol * top;
+    };
+    auto refuse = [&](const glm::mat4& w, const std::string& when) {
+        glm::vec3 len = scales(w);
         fail(where + ": a sphere needs a uniform scale, but the node's world scale is (" +
              std::to_string(len.x) + ", " + std::to_string(len.y) + ", " + std::to_string(len.z) +
-             ")");
+             ")" + when);
+    };
+    if (!uniform(world)) refuse(world, "");
+    if (motion != STATIC && motion < scene.motions.size()) {
+        const MotionTrack& track = scene.motions[motion];
+        for (size_t k = 0; k < track.relative.size(); ++k)
+            if (const glm::mat4 w = track.relative[k] * world; !uniform(w))
+                refuse(w, " at time " + std::to_string(track.times[k]) + ", within the shutter");
+    }
+    const glm::vec3 len = scales(world);
     sphere.center = glm::vec3(world[3]);
     sphere.radius = float(radius) * (len.x + len.y + len.z) / 3.0f;
     if (!all_finite(sphere.center) || !std::isfinite(sphere.radius))

@@ -364,6 +364,10 @@ TEST(GltfGeometry, SphereErrorsNameTheNode) {
     EXPECT_ERROR_HAS("drt/sphere_nonuniform_scale.gltf", "uniform scale");
     EXPECT_ERROR_HAS("drt/sphere_bad_material.gltf", "material");
     EXPECT_ERROR_HAS("drt/sphere_negative_radius.gltf", "radius");
+    EXPECT_ERROR_HAS("drt/sphere_scale_animated_nonuniform.gltf", "node 'stretched'");
+    EXPECT_ERROR_HAS("drt/sphere_scale_animated_nonuniform.gltf", "within the shutter");
+    // The same animation with the shutter closed: the scene is posed at time 0, uniform there.
+    EXPECT_EQ(load("drt/sphere_scale_animated_after_shutter.gltf").spheres.size(), 1u);
     EXPECT_ERROR_HAS("drt/sphere_blend_emitter_double_sided.gltf", "node 'lantern'");
     EXPECT_ERROR_HAS("drt/sphere_blend_emitter_double_sided.gltf", "BLEND");
 }

@@ -403,6 +403,23 @@ def animation():
     b.scene([mover, stepper, spinner, cubic, cam0, cam1, cam2])
     write("animated.gltf", b.finish())
 
+    # A sphere whose scale turns non-uniform while the shutter is open: as much an error as a
+    # non-uniform scale at its opening (DESIGN.md: the scale must be uniform).
+    for name, shutter in (("sphere_scale_animated_nonuniform.gltf", 1.0),
+                          ("sphere_scale_animated_after_shutter.gltf", 0.0)):
+        b = Builder()
+        b.doc["cameras"] = [perspective("blur", {"drt": {"shutterOpen": 0.0,
+                                                         "shutterClose": shutter}})]
+        ball = b.node(name="stretched", extras={"drt": {"sphere": {"radius": 1}}})
+        cam = b.node(name="cam", camera=0, translation=[0, 0, 20])
+        t = b.floats([0.0, 1.0], "SCALAR")
+        v = b.floats([(1, 1, 1), (1, 2, 1)], "VEC3")
+        b.doc["animations"] = [{"samplers": [{"input": t, "output": v}],
+                                "channels": [{"sampler": 0,
+                                              "target": {"node": ball, "path": "scale"}}]}]
+        b.scene([ball, cam])
+        write(name, b.finish())
+
 
 def default_camera():
     b = Builder()
