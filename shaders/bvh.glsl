@@ -117,6 +117,9 @@ bool walk_tree(Ray ray, RayShear sh, uint from, uint to, bool any_hit, BvhNode r
             // Nearer child next, the farther one pushed when it is hit too, or a pop when
             // neither is. Written with selects and an unconditional store: on lavapipe a store
             // under a data-dependent condition is a branch per lane, a select is one blend.
+            // The order also makes `missed` (the nearer one missed) mean both missed: any-hit
+            // rays need it as much (without it they skip a hit second child: measured once,
+            // 0.77x the time for a displaced image 35 % too bright).
             bool swap = d0 > d1;
             float near = swap ? d1 : d0;
             float far = swap ? d0 : d1;
