@@ -48,18 +48,16 @@ bool intersect_sphere_prim(Ray ray, uint prim, Sphere s, uint from, uint to, ino
     float t;
     if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, 0.0, hit.t, leaving, t))
         return false;
-    if (HAS_ALPHA) {
-        // A BLEND sphere passes the ray at each crossing on a coin of its own (textures.glsl):
-        // through the near one, the far one may still stop it.
-        float t_far;
-        bool far = intersect_sphere(ray.origin, ray.dir, s.center, s.radius, 0.0, hit.t, true,
-                                    t_far);
-        bool at_far = leaving || (far && t == t_far);
-        if (sphere_alpha_hole(s.material, prim, at_far, ray.origin, ray.dir)) {
-            if (at_far || !far || sphere_alpha_hole(s.material, prim, true, ray.origin, ray.dir))
-                return false;
-            t = t_far;
-        }
+    // A BLEND sphere passes the ray at each crossing on a coin of its own (textures.glsl):
+    // through the first one, the second, the far root beyond it if there is one, may still
+    // stop it. An opaque sphere costs one look at its material.
+    if (HAS_ALPHA && sphere_alpha_hole(s.material, prim, false, ray.origin, ray.dir)) {
+        float t_second;
+        if (!intersect_sphere(ray.origin, ray.dir, s.center, s.radius, t, hit.t, true,
+                              t_second) ||
+            sphere_alpha_hole(s.material, prim, true, ray.origin, ray.dir))
+            return false;
+        t = t_second;
     }
     hit.t = t;
     hit.prim = prim;

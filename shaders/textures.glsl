@@ -155,15 +155,8 @@ float surface_alpha(uint material, uint prim, vec2 bary, float base_alpha) {
     return a;
 }
 
-// Whether a ray passes through triangle `prim` at bary (the alpha test of every ray, shadow
-// rays included). MASK: a hole where the alpha is below alphaCutoff. BLEND: stochastic
-// transparency (Enderton et al., "Stochastic Transparency", 2010): the ray passes with
-// probability 1 - alpha, so the expected image is alpha x the surface + (1 - alpha) x what is
-// behind it: unbiased. The coin is a hash of the ray and the primitive, not of the sampler's
-// stream, so a ray's answer does not depend on which nodes traversal visits, and images stay
-// deterministic. OPAQUE: never.
-// The decision for coverage a: below the cutoff under MASK, a coin keyed by `key` and the ray
-// under BLEND.
+// The decision for coverage a (material texel 3 in d): below the cutoff under MASK, a coin
+// keyed by `key` and the ray under BLEND.
 bool alpha_decides_hole(uvec4 d, float a, uint key, vec3 origin, vec3 dir) {
     if ((d.x & MATERIAL_ALPHA_MASK) != 0u) return a < uintBitsToFloat(d.y);
     uvec3 o = floatBitsToUint(origin);
@@ -172,6 +165,13 @@ bool alpha_decides_hole(uvec4 d, float a, uint key, vec3 origin, vec3 dir) {
     return u >= a;
 }
 
+// Whether a ray passes through triangle `prim` at bary (the alpha test of every ray, shadow
+// rays included). MASK: a hole where the alpha is below alphaCutoff. BLEND: stochastic
+// transparency (Enderton et al., "Stochastic Transparency", 2010): the ray passes with
+// probability 1 - alpha, so the expected image is alpha x the surface + (1 - alpha) x what is
+// behind it: unbiased. The coin is a hash of the ray and the primitive, not of the sampler's
+// stream, so a ray's answer does not depend on which nodes traversal visits, and images stay
+// deterministic. OPAQUE: never.
 bool alpha_hole(uint material, uint prim, vec2 bary, vec3 origin, vec3 dir) {
     uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
     if ((d.x & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) == 0u) return false;
@@ -180,17 +180,17 @@ bool alpha_hole(uint material, uint prim, vec2 bary, vec3 origin, vec3 dir) {
                               dir);
 }
 
-// The same test for one of a sphere's two crossings of a ray (`far`: the one further along).
+// The same test for a ray's first or `second` crossing of a sphere, each on a coin of its own.
 // Spheres take no textures, so their coverage is the factor's alpha. A MASK sphere below its
-// cutoff is not loaded at all (host/scene/spheres.cpp): every ray would pass it. The far
-// crossing's key differs from the near one's in its low bits, which pcg4d's multiplies carry
+// cutoff is not loaded at all (host/scene/spheres.cpp): every ray would pass it. The second
+// crossing's key differs from the first's in its low bits, which pcg4d's multiplies carry
 // upward into every bit (a top bit alone barely moves the hash: the two coins were correlated,
 // 0.66 for 0.7); bit 30 set keeps it off every primitive's own key (ids are below 2^26).
-bool sphere_alpha_hole(uint material, uint prim, bool far, vec3 origin, vec3 dir) {
+bool sphere_alpha_hole(uint material, uint prim, bool second, vec3 origin, vec3 dir) {
     uvec4 d = DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 3u);
     if ((d.x & (MATERIAL_ALPHA_MASK | MATERIAL_ALPHA_BLEND)) == 0u) return false;
     float a = uintBitsToFloat(DRT_TEXEL(material_texels, MATERIAL_TEXELS, material, 0u).w);
-    return alpha_decides_hole(d, a, far ? prim ^ 0x5bd1e995u : prim, origin, dir);
+    return alpha_decides_hole(d, a, second ? prim ^ 0x5bd1e995u : prim, origin, dir);
 }
 
 // What a point of an emitter contributes to next-event estimation beyond its emission: its
