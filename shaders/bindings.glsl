@@ -55,6 +55,7 @@ const bool TREE_OF_TRIANGLES = (FEATURES & (FEATURE_SPHERES | FEATURE_SPHERE_LIS
 const bool HAS_TRIANGLES = (FEATURES & FEATURE_SPHERES_ONLY) == 0u;
 const bool HAS_ENV_MAP = (FEATURES & FEATURE_ENV_MAP) != 0u;
 const bool HAS_ENV_LIGHT = (FEATURES & FEATURE_ENV_LIGHT) != 0u;
+const bool ORTHOGRAPHIC = (FEATURES & FEATURE_ORTHOGRAPHIC) != 0u;
 
 layout(std140, binding = BINDING_GLOBALS) uniform Globals { SceneGlobals globals_ubo; };
 // The per-render constants, copied once from the uniform buffer by load_globals(), the first

@@ -1,7 +1,10 @@
 // camera.glsl — primary rays. Pinhole: through the pixel sample on the view plane at unit
-// distance along the view axis (Shirley 4.3). Thin lens (Suffern 10.2): the ray starts at a
-// lens point l = aperture_radius * concentric_disk(u) and passes through the point where the
-// pinhole ray meets the plane of focus, focus_distance along the view axis.
+// distance along the view axis (Shirley 4.3). Orthographic (ORTHOGRAPHIC): from the pixel
+// sample on the view rectangle about the camera's position, along the view axis (pbrt-v3
+// 6.2.1). Thin lens (Suffern 10.2): the ray starts at a lens point l = aperture_radius *
+// concentric_disk(u) and passes through the point where the lens-less ray meets the plane of
+// focus, focus_distance along the view axis; with an orthographic camera (as pbrt-v3's does it)
+// that is a telecentric lens, Mitsuba 3's `telecentric`.
 #ifndef DRT_CAMERA_GLSL
 #define DRT_CAMERA_GLSL
 
@@ -12,8 +15,9 @@
 
 // film: position in pixels, x right and y down from the top-left corner of the image.
 Ray camera_ray(vec2 film, vec2 lens_u, float time) {
-    float px = (2.0 * film.x / float(globals.width) - 1.0) * globals.tan_half_fov_y * globals.aspect;
-    float py = (1.0 - 2.0 * film.y / float(globals.height)) * globals.tan_half_fov_y;
+    float px = (2.0 * film.x / float(globals.width) - 1.0) * globals.view_half_height *
+               globals.aspect;
+    float py = (1.0 - 2.0 * film.y / float(globals.height)) * globals.view_half_height;
     vec3 right = globals.camera_right.xyz;
     vec3 up = globals.camera_up.xyz;
     vec3 forward = globals.camera_forward.xyz;
@@ -25,7 +29,9 @@ Ray camera_ray(vec2 film, vec2 lens_u, float time) {
         up = normalize(transform_vector(m, up));
         forward = normalize(transform_vector(m, forward));
     }
-    vec3 d = px * right + py * up + forward;
+    vec3 d = forward;
+    if (ORTHOGRAPHIC) origin += px * right + py * up; // the pixel's point on the view rectangle
+    else d += px * right + py * up;                   // ... on the view plane at unit distance
     Ray ray;
     ray.origin = origin;
     ray.time = time;

@@ -98,7 +98,10 @@ DRT_CONST uint FEATURE_QUAD_LIGHTS = 1u << 20; // a LIGHT_QUAD: its sampling and
 // No tree (every primitive listed) and one light to sample a vertex: a vertex's shadow ray is
 // traced with the path's next ray (integrate.glsl, PAIR_SHADOWS). Off with DRT_SHADOW_PAIRS=0.
 DRT_CONST uint FEATURE_SHADOW_PAIRS = 1u << 21;
-DRT_CONST uint FEATURE_COUNT = 22; // bits in use (host/render/features.cpp names each)
+// The camera is orthographic (glTF `orthographic`): parallel rays along the view axis. Like
+// FEATURE_EMISSION_ONLY it changes what the kernel computes, so it is never forced.
+DRT_CONST uint FEATURE_ORTHOGRAPHIC = 1u << 22;
+DRT_CONST uint FEATURE_COUNT = 23; // bits in use (host/render/features.cpp names each)
 DRT_CONST uint SPHERE_LIST_MAX = 16;
 DRT_CONST uint TRIANGLE_LIST_MAX = 8;
 // The images' texels a binding takes before the rest go to BINDING_TEXELS_HIGH: 2^27, the
@@ -334,7 +337,9 @@ struct SceneGlobals {
     vec4 camera_up;
     vec4 camera_forward; // the view axis (the camera node's -Z)
     vec4 background;     // rgb radiance of rays that leave the scene
-    float tan_half_fov_y;
+    // Half the height of the view: on the plane at unit distance along the view axis for a
+    // perspective camera (tan(yfov / 2)), in scene units for an orthographic one (ymag).
+    float view_half_height;
     float aspect; // width / height of the image
     float aperture_radius;
     float focus_distance;
@@ -355,8 +360,8 @@ struct SceneGlobals {
     float env_cos;      // the map's rotation about +Y (--env-rotate): world = R_y local
     float env_sin;
     uint texel_split;   // with FEATURE_SPLIT_TEXELS, the texels in BINDING_TEXELS (the rest: _HIGH)
-    uint pad0;          // to a whole vec4
-    uint pad1;
+    uint orthographic;  // 1: the camera is orthographic (FEATURE_ORTHOGRAPHIC decides from it)
+    uint pad1;          // to a whole vec4
     uint pad2;
     // The spheres diffuse bounces are guided toward (guiding.glsl): xyz the centre, w the radius,
     // the first SPEC_GUIDE_TARGETS of them. Read by every lane alike: a uniform load, where the
@@ -513,7 +518,7 @@ static_assert(sizeof(TextureSlot) == 16 * SLOT_TEXELS);
 static_assert(sizeof(MaterialTextures) == 16 * MATERIAL_TEXTURES_TEXELS);
 static_assert(sizeof(TriangleCorners) == 16 * CORNER_TEXELS);
 static_assert(GUIDE_TARGETS_MAX == 4, "shaders/guiding.glsl writes out one cone a target");
-static_assert(FEATURE_COUNT <= 32 && (FEATURE_SHADOW_PAIRS >> (FEATURE_COUNT - 1)) == 1u);
+static_assert(FEATURE_COUNT <= 32 && (FEATURE_ORTHOGRAPHIC >> (FEATURE_COUNT - 1)) == 1u);
 // Offsets: the texel readers in bindings.glsl and std430/std140 expect exactly these.
 #define DRT_AT(type, member, offset) static_assert(offsetof(type, member) == offset)
 DRT_AT(BvhNode, lo, 0); DRT_AT(BvhNode, left_first, 12); DRT_AT(BvhNode, hi, 16);
@@ -537,7 +542,7 @@ DRT_AT(MotionKey, row0, 0); DRT_AT(MotionKey, row1, 16); DRT_AT(MotionKey, row2,
 DRT_AT(MotionKey, time, 48);
 DRT_AT(MotionTrack, first, 0); DRT_AT(MotionTrack, count, 4);
 DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
-DRT_AT(SceneGlobals, tan_half_fov_y, 80); DRT_AT(SceneGlobals, width, 104);
+DRT_AT(SceneGlobals, view_half_height, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, seed, 132); DRT_AT(SceneGlobals, loop_probe, 140);
 DRT_AT(SceneGlobals, env_width, 144); DRT_AT(SceneGlobals, env_cos, 152);
 DRT_AT(SceneGlobals, guide_spheres, 176);

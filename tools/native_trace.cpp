@@ -170,8 +170,8 @@ int main(int argc, char** argv) {
                     for (uint32_t s = 0; s < spp; ++s) {
                         uint32_t id = (y * width + x) * spp + s;
                         float fx = float(x) + hash01(2 * id), fy = float(y) + hash01(2 * id + 1);
-                        float px = (2.0f * fx / float(width) - 1.0f) * g.tan_half_fov_y * g.aspect;
-                        float py = (1.0f - 2.0f * fy / float(height)) * g.tan_half_fov_y;
+                        float px = (2.0f * fx / float(width) - 1.0f) * g.view_half_height * g.aspect;
+                        float py = (1.0f - 2.0f * fy / float(height)) * g.view_half_height;
                         h += closest(flat, make_ray(o, glm::normalize(px * right + py * up + fwd))) >= 0;
                     }
             hits += h;

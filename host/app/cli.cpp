@@ -25,11 +25,13 @@
 
 namespace drt {
 
+// Before anything is loaded or rendered: an output that cannot be written is refused at once.
 static void check_writable(const std::string& path) {
     namespace fs = std::filesystem;
     fs::path dir = fs::path(path).parent_path();
     if (!dir.empty() && !fs::is_directory(dir))
         throw Error("cannot write " + path + ": no directory " + dir.string());
+    if (fs::is_directory(path)) throw Error("cannot write " + path + ": it is a directory");
 }
 
 using Clock = std::chrono::steady_clock;
@@ -248,12 +250,17 @@ int run_info(const Options& o) {
     for (const auto& n : scene.camera_names)
         std::printf(" [%s]", n.c_str());
     std::printf("\n");
-    std::printf("camera       %s at (%g, %g, %g) yfov %g rad aspect %g aperture %g focus %g "
+    char projection[64];
+    if (c.ymag > 0.0f)
+        std::snprintf(projection, sizeof projection, "orthographic ymag %g", c.ymag);
+    else
+        std::snprintf(projection, sizeof projection, "yfov %g rad", c.yfov);
+    std::printf("camera       %s at (%g, %g, %g) %s aspect %g aperture %g focus %g "
                 "shutter [%g, %g]\n",
                 scene.default_camera ? "default (frames the bounds)"
                                      : (c.node_name + "/" + c.camera_name).c_str(),
-                c.position.x, c.position.y, c.position.z, c.yfov, c.aspect, c.aperture_radius,
-                c.focus_distance, c.shutter_open, c.shutter_close);
+                c.position.x, c.position.y, c.position.z, projection, c.aspect,
+                c.aperture_radius, c.focus_distance, c.shutter_open, c.shutter_close);
     std::printf("background   (%g, %g, %g)\n", scene.background.x, scene.background.y,
                 scene.background.z);
     if (scene.environment.width > 0)

@@ -137,10 +137,12 @@ std::string camera_pose_hash(const gpu::SceneGlobals& g) {
     for (const glm::vec4* v :
          {&g.camera_position, &g.camera_right, &g.camera_up, &g.camera_forward})
         h.add(v, sizeof(*v));
-    for (const float* f : {&g.tan_half_fov_y, &g.aspect, &g.aperture_radius, &g.focus_distance,
+    for (const float* f : {&g.view_half_height, &g.aspect, &g.aperture_radius, &g.focus_distance,
                            &g.shutter_open, &g.shutter_close})
         h.add(f, sizeof(*f));
     h.add(&g.camera_motion, sizeof(g.camera_motion));
+    // Only when set, so a perspective camera's hash is what it was before orthographic ones.
+    if (g.orthographic) h.add(&g.orthographic, sizeof(g.orthographic));
     return h.hex();
 }
 

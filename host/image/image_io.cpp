@@ -28,8 +28,9 @@ void commit_temporary(const std::string& tmp, const std::string& path) {
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) {
+        const std::string why = ec.message(); // before remove() overwrites ec
         std::filesystem::remove(tmp, ec);
-        throw Error("cannot write " + path + ": " + ec.message());
+        throw Error("cannot write " + path + ": " + why);
     }
 }
 

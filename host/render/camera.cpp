@@ -1,5 +1,6 @@
-// camera.cpp — the pinhole or thin-lens camera (docs/conventions.md, "Camera") as
-// shaders/camera.glsl uses it: the node's frame, tan(yfov / 2) and the image's aspect ratio,
+// camera.cpp — the pinhole or thin-lens camera, perspective or orthographic (docs/conventions.md,
+// "Camera"), as shaders/camera.glsl uses it: the node's frame, the view's half height (tan(yfov
+// / 2) at unit distance, or the orthographic ymag) and the image's aspect ratio,
 // the lens radius and focus distance, the shutter interval and the node's motion track.
 #include "render/camera.h"
 
@@ -15,7 +16,8 @@ void pack_camera(const Camera& c, uint32_t width, uint32_t height, bool moving,
     g.camera_right = glm::vec4(c.right, 0.0f);
     g.camera_up = glm::vec4(c.up, 0.0f);
     g.camera_forward = glm::vec4(c.forward, 0.0f);
-    g.tan_half_fov_y = std::tan(0.5f * c.yfov);
+    g.orthographic = c.ymag > 0.0f ? 1u : 0u;
+    g.view_half_height = c.ymag > 0.0f ? c.ymag : std::tan(0.5f * c.yfov);
     g.aspect = static_cast<float>(width) / static_cast<float>(height);
     g.aperture_radius = c.aperture_radius;
     g.focus_distance = c.focus_distance;

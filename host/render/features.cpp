@@ -12,7 +12,7 @@ const std::array<const char*, gpu::FEATURE_COUNT> FEATURE_NAMES = {
     "spheres", "area-lights", "punctual-lights", "metal",    "glass",       "thin-lens",
     "motion",  "shading-normals", "env-map",     "env-light", "textures",    "normal-maps",
     "alpha",   "sphere-lights", "rough-specular", "emission-only", "sphere-list", "spheres-only",
-    "split-texels", "triangle-list", "quad-lights", "shadow-pairs"};
+    "split-texels", "triangle-list", "quad-lights", "shadow-pairs", "orthographic"};
 
 bool all_features_forced() {
     const char* all = std::getenv("DRT_ALL_FEATURES");
@@ -20,10 +20,12 @@ bool all_features_forced() {
 }
 
 uint32_t scene_features(const FlatScene& flat, const gpu::SceneGlobals& globals) {
-    // Where the spheres and the images' texels are is the flattened scene's, whatever is forced.
+    // Where the spheres and the images' texels are is the flattened scene's, and the camera's
+    // projection is the camera's, whatever is forced.
     const uint32_t listed = (flat.spheres_listed ? gpu::FEATURE_SPHERE_LIST : 0u) |
                             (flat.texel_split > 0 ? gpu::FEATURE_SPLIT_TEXELS : 0u) |
-                            (flat.triangles_listed ? gpu::FEATURE_TRIANGLE_LIST : 0u);
+                            (flat.triangles_listed ? gpu::FEATURE_TRIANGLE_LIST : 0u) |
+                            (globals.orthographic ? gpu::FEATURE_ORTHOGRAPHIC : 0u);
     if (all_features_forced()) return ALL_FEATURES | listed;
     uint32_t f = 0;
     // Glass and metal only when a primitive uses them: an unused material costs nothing.

@@ -15,12 +15,14 @@ namespace drt {
 // Every bit that compiles code in: all but FEATURE_EMISSION_ONLY and FEATURE_SPHERES_ONLY,
 // which compile scattering and triangles out, FEATURE_SPHERE_LIST, FEATURE_TRIANGLE_LIST
 // and FEATURE_SPLIT_TEXELS, which say where the flattened scene keeps its primitives and
-// texels (scene_features() takes those from the scene even when every feature is forced), and
-// FEATURE_SHADOW_PAIRS, which needs one light sample a vertex (never so with every light kind).
+// texels, FEATURE_ORTHOGRAPHIC, the camera's projection (scene_features() takes those four from
+// the scene even when every feature is forced), and FEATURE_SHADOW_PAIRS, which needs one light
+// sample a vertex (never so with every light kind).
 inline constexpr uint32_t ALL_FEATURES =
     ((1u << gpu::FEATURE_COUNT) - 1u) &
     ~(gpu::FEATURE_EMISSION_ONLY | gpu::FEATURE_SPHERES_ONLY | gpu::FEATURE_SPHERE_LIST |
-      gpu::FEATURE_SPLIT_TEXELS | gpu::FEATURE_TRIANGLE_LIST | gpu::FEATURE_SHADOW_PAIRS);
+      gpu::FEATURE_SPLIT_TEXELS | gpu::FEATURE_TRIANGLE_LIST | gpu::FEATURE_SHADOW_PAIRS |
+      gpu::FEATURE_ORTHOGRAPHIC);
 
 // The bits `flat` needs when rendered with `globals` (its lens and shutter: the viewer changes
 // both; its bounce limit). DRT_ALL_FEATURES=1 in the environment sets ALL_FEATURES (tools/bench

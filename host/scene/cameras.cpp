@@ -1,7 +1,7 @@
-// cameras.cpp — glTF perspective cameras (spec 3.10) and drt's thin lens and shutter in their
-// extras (docs/conventions.md, "Camera"): which camera is used, its frame from the node's world
-// matrix, and the default camera that frames the scene's bounds when the file has none.
-// Orthographic cameras are skipped (warned).
+// cameras.cpp — glTF perspective and orthographic cameras (spec 3.10) and drt's thin lens and
+// shutter in their extras (docs/conventions.md, "Camera"): which camera is used, its frame from
+// the node's world matrix, and the default camera that frames the scene's bounds when the file
+// has none.
 #include "scene/gltf_internal.h"
 
 #include <numbers>
@@ -9,11 +9,6 @@
 namespace drt::gltf {
 
 namespace {
-
-bool is_perspective(const Model& m, size_t node) {
-    int c = m.nodes[node].camera;
-    return c >= 0 && m.cameras[size_t(c)].type == "perspective";
-}
 
 std::string camera_display(const Model& m, size_t node) {
     auto name = [](const std::string& s) { return s.empty() ? std::string("(unnamed)") : s; };
@@ -25,8 +20,15 @@ std::string camera_display(const Model& m, size_t node) {
 void validate_cameras(const Model& m) {
     for (size_t i = 0; i < m.cameras.size(); ++i) {
         const auto& c = m.cameras[i];
-        if (c.type != "perspective") continue;
         const std::string where = label("camera", c.name, i);
+        if (c.type == "orthographic") {
+            // glTF: "MUST NOT be equal to zero" and "SHOULD NOT be negative" (a negative one
+            // would mirror the image); drt takes neither.
+            for (double mag : {c.orthographic.xmag, c.orthographic.ymag})
+                if (!finite(mag) || mag <= 0.0) fail(where + ": xmag and ymag must be > 0");
+            continue;
+        }
+        if (c.type != "perspective") continue;
         if (!finite(c.perspective.yfov) || c.perspective.yfov <= 0.0 ||
             c.perspective.yfov >= std::numbers::pi)
             fail(where + ": yfov must be in (0, pi)");
@@ -35,22 +37,16 @@ void validate_cameras(const Model& m) {
     }
 }
 
-// The camera node: by node name, then camera name, else the first perspective camera found.
+// The camera node: by node name, then camera name, else the first camera found.
 // Returns -1 when the scene has none and no name was asked for.
 int choose_camera(const Model& m, const std::vector<size_t>& order, const std::string& wanted,
-                  Scene& scene, Warnings& warnings) {
+                  Scene& scene) {
     std::vector<size_t> cameras;
-    size_t orthographic = 0;
     for (size_t i : order) {
         if (m.nodes[i].camera < 0) continue;
-        if (is_perspective(m, i)) {
-            cameras.push_back(i);
-            scene.camera_names.push_back(camera_display(m, i));
-        } else {
-            ++orthographic;
-        }
+        cameras.push_back(i);
+        scene.camera_names.push_back(camera_display(m, i));
     }
-    warnings.count("orthographic cameras", orthographic, "ignored");
     if (wanted.empty()) return cameras.empty() ? -1 : int(cameras.front());
     for (size_t i : cameras)
         if (m.nodes[i].name == wanted) return int(i);
@@ -59,7 +55,7 @@ int choose_camera(const Model& m, const std::vector<size_t>& order, const std::s
     std::string known;
     for (const auto& n : scene.camera_names)
         known += (known.empty() ? "" : ", ") + n;
-    fail("no perspective camera named '" + wanted + "' (" +
+    fail("no camera named '" + wanted + "' (" +
          (known.empty() ? std::string("the scene has none") : "cameras: " + known) + ")");
 }
 
@@ -87,8 +83,16 @@ void read_lens(const Model& m, size_t node, Camera& cam) {
     cam.focus_distance = float(focus.value_or(1.0));
     cam.shutter_open = float(open);
     cam.shutter_close = float(close);
-    cam.yfov = float(gc.perspective.yfov);
-    cam.aspect = float(gc.perspective.aspectRatio);
+    if (gc.type == "orthographic") {
+        // The view is 2 xmag x 2 ymag scene units (glTF's projection maps x in [-xmag, xmag]
+        // and y in [-ymag, ymag] to the image): ymag sets the height, and the image's aspect
+        // ratio the width, as yfov and the aspect ratio do for a perspective camera.
+        cam.ymag = float(gc.orthographic.ymag);
+        cam.aspect = float(gc.orthographic.xmag / gc.orthographic.ymag);
+    } else {
+        cam.yfov = float(gc.perspective.yfov);
+        cam.aspect = float(gc.perspective.aspectRatio);
+    }
     cam.camera_name = gc.name;
     cam.node_name = m.nodes[node].name;
 }

@@ -199,7 +199,7 @@ Scene build_scene(const Model& m, const std::set<int>& unknown, ImageStore& imag
     scene.background = background.value_or(glm::vec3(0.0f));
     scene.background_given = background.has_value();
 
-    const int cam_node = choose_camera(m, order, options.camera, scene, warnings);
+    const int cam_node = choose_camera(m, order, options.camera, scene);
     if (cam_node >= 0) read_lens(m, size_t(cam_node), scene.camera);
     // The scene is posed at the opening of the shutter; nodes that move while it is open get
     // a MotionTrack that carries that pose through the shutter interval.

@@ -204,10 +204,10 @@ void add_sphere(const Model& m, size_t i, const glm::mat4& world, uint32_t motio
 // ---- cameras.cpp ------------------------------------------------------------------------------
 
 void validate_cameras(const Model& m);
-// The camera node: by node name, then camera name, else the first perspective camera found.
+// The camera node: by node name, then camera name, else the first camera found.
 // Returns -1 when the scene has none and no name was asked for.
 int choose_camera(const Model& m, const std::vector<size_t>& order, const std::string& wanted,
-                  Scene& scene, Warnings& warnings);
+                  Scene& scene);
 // Thin lens and shutter from extras.drt of the camera object, else of its node.
 void read_lens(const Model& m, size_t node, Camera& cam);
 // The node's world frame without its scale: forward = -Z, up = +Y, right = +X, orthonormal.

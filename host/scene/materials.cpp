@@ -52,7 +52,11 @@ Material convert_material(const Model& m, size_t i, const Scene& scene, Warnings
                     "transmissionFactor");
     const Value* ior = extension(g.extensions, "KHR_materials_ior", where);
     double eta = opt_number(ior, "ior", where).value_or(1.5);
-    if (eta < 1.0) fail(where + ": ior must be >= 1");
+    // KHR_materials_ior allows 0 as "positive infinity", where Fresnel MUST be 1: an index so
+    // large that the exact Fresnel of shaders/materials.glsl is 1 in float at every angle (rs
+    // and rp are -1 and 1 to 18 digits), and whose square still fits a float.
+    if (eta == 0.0) eta = INFINITE_IOR;
+    if (eta < 1.0) fail(where + ": ior must be 0 or >= 1");
     out.ior = float(eta);
     out.double_sided = g.doubleSided;
 

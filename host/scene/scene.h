@@ -42,6 +42,10 @@ struct TextureSlot {
 
 enum class AlphaMode { Opaque, Mask, Blend };
 
+// The index of refraction that stands for KHR_materials_ior's ior 0, "positive infinity"
+// (Fresnel 1 at every angle): see host/scene/materials.cpp.
+inline constexpr float INFINITE_IOR = 1e18f;
+
 struct Material {
     glm::vec3 base_color{0.8f};
     float alpha = 1.0f; // baseColorFactor's alpha
@@ -138,7 +142,8 @@ struct Camera {
     glm::vec3 right{1.0f, 0.0f, 0.0f}; // unit world axes of the camera node
     glm::vec3 up{0.0f, 1.0f, 0.0f};
     glm::vec3 forward{0.0f, 0.0f, -1.0f}; // the view axis, node's -Z
-    float yfov = 0.785398163f;            // radians
+    float yfov = 0.785398163f;            // radians (perspective)
+    float ymag = 0.0f;                    // > 0: orthographic, the view's half height (glTF ymag)
     float aspect = 0.0f;                  // 0 when the glTF gives none
     float aperture_radius = 0.0f;         // 0: pinhole
     float focus_distance = 1.0f;          // along the view axis

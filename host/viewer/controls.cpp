@@ -30,7 +30,7 @@ const std::array<KeyHelp, 14> KEYS = {{
 ViewCamera ViewCamera::of(const Scene& scene, float diagonal) {
     const Camera& c = scene.camera;
     ViewCamera v{c.position, c.right, c.up, c.forward, c.position,
-                 c.aperture_radius, c.focus_distance, c.yfov};
+                 c.aperture_radius, c.focus_distance, c.yfov, c.ymag};
     glm::vec3 centre = 0.5f * (scene.bounds_lo + scene.bounds_hi);
     float d = glm::dot(centre - c.position, c.forward);
     v.pivot = c.position + c.forward * (d > 0.0f ? d : 0.5f * diagonal);
@@ -45,6 +45,7 @@ Camera ViewCamera::camera(const Camera& scene_camera, bool motion) const {
     c.forward = forward;
     c.aperture_radius = aperture;
     c.focus_distance = focus;
+    c.ymag = ymag;
     if (!motion) c.shutter_close = c.shutter_open;
     return c;
 }
@@ -62,17 +63,24 @@ void ViewCamera::orbit(float dx, float dy) {
 }
 
 void ViewCamera::pan(float dx, float dy, uint32_t image_height) {
-    // The pivot's plane follows the cursor: one pixel there spans this many scene units.
-    float per_pixel = glm::length(pivot - position) * 2.0f * std::tan(0.5f * yfov) /
-                      float(std::max(1u, image_height));
+    // The pivot's plane follows the cursor: one pixel there spans this many scene units (in
+    // an orthographic view, every plane alike).
+    float height = ymag > 0.0f ? 2.0f * ymag
+                               : glm::length(pivot - position) * 2.0f * std::tan(0.5f * yfov);
+    float per_pixel = height / float(std::max(1u, image_height));
     glm::vec3 move = (-dx * right + dy * up) * per_pixel;
     position += move;
     pivot += move;
 }
 
 void ViewCamera::dolly(float steps, float diagonal) {
+    float scale = std::pow(DOLLY_PER_WHEEL_STEP, steps);
+    if (ymag > 0.0f) {
+        ymag = std::max(MIN_PIVOT_DISTANCE * diagonal, ymag * scale);
+        return;
+    }
     float dist = glm::length(pivot - position);
-    float next = std::max(MIN_PIVOT_DISTANCE * diagonal, dist * std::pow(DOLLY_PER_WHEEL_STEP, steps));
+    float next = std::max(MIN_PIVOT_DISTANCE * diagonal, dist * scale);
     position = pivot - forward * next;
 }
 
@@ -90,11 +98,13 @@ void ViewCamera::close_aperture(float diagonal) {
     aperture = aperture / APERTURE_STEP < first * 0.999f ? 0.0f : aperture / APERTURE_STEP;
 }
 
-glm::vec3 ViewCamera::ray_through(float x, float y, float width, float height) const {
-    float t = std::tan(0.5f * yfov);
+ViewCamera::Ray ViewCamera::ray_through(float x, float y, float width, float height) const {
+    float t = ymag > 0.0f ? ymag : std::tan(0.5f * yfov);
     float px = (2.0f * x / width - 1.0f) * t * width / height;
     float py = (1.0f - 2.0f * y / height) * t;
-    return px * right + py * up + forward;
+    glm::vec3 offset = px * right + py * up;
+    if (ymag > 0.0f) return {position + offset, forward};
+    return {position, offset + forward};
 }
 
 } // namespace drt

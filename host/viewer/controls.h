@@ -43,6 +43,7 @@ struct ViewCamera {
     float aperture = 0.0f;
     float focus = 1.0f;
     float yfov = 0.785398163f;
+    float ymag = 0.0f; // > 0: orthographic, the view's half height (Camera::ymag)
 
     // The scene's camera, its pivot at the bounds' centre's depth (half the diagonal ahead
     // when the centre is behind it).
@@ -55,14 +56,20 @@ struct ViewCamera {
     // Moves camera and pivot so the pivot's plane follows the cursor, for an image
     // `image_height` pixels high.
     void pan(float dx_pixels, float dy_pixels, uint32_t image_height);
+    // Towards or away from the pivot; an orthographic view, whose image the distance does not
+    // change, zooms instead (its ymag scales as the distance would).
     void dolly(float wheel_steps, float diagonal);
     void fly(glm::vec3 move);
     // ] and [: open by a step (from a pinhole: to APERTURE_FIRST of the diagonal), close by one.
     void open_aperture(float diagonal);
     void close_aperture(float diagonal);
-    // The pinhole ray direction through framebuffer position (x, y) of a width x height image,
-    // as camera.glsl builds it: its view-axis component is 1, so a hit's t is a focus distance.
-    glm::vec3 ray_through(float x, float y, float width, float height) const;
+    // The lens-less ray through framebuffer position (x, y) of a width x height image, as
+    // camera.glsl builds it: its direction's view-axis component is 1, so a hit's t is a focus
+    // distance.
+    struct Ray {
+        glm::vec3 origin, dir;
+    };
+    Ray ray_through(float x, float y, float width, float height) const;
 };
 
 } // namespace drt

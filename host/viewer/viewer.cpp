@@ -267,8 +267,8 @@ void Viewer::focus_at_cursor() {
     const VkExtent2D f = window_.framebuffer();
     if (ww <= 0 || wh <= 0 || f.width == 0) return;
     float fx = float(cursor_x_ * f.width / ww), fy = float(cursor_y_ * f.height / wh);
-    float hit = pick(scene_, camera_.position,
-                     camera_.ray_through(fx, fy, float(f.width), float(f.height)));
+    const ViewCamera::Ray ray = camera_.ray_through(fx, fy, float(f.width), float(f.height));
+    float hit = pick(scene_, ray.origin, ray.dir);
     if (hit <= 0.0f) {
         std::printf("drt view: nothing under the cursor to focus on\n");
     } else {

@@ -73,6 +73,7 @@ const Case CASES[] = {
     {gpu::FEATURE_GLASS | gpu::FEATURE_ROUGH_SPECULAR,
      [](Scene& s) { s.materials[1].transmission = 1.0f, s.materials[1].roughness = 0.2f; }},
     {gpu::FEATURE_THIN_LENS, [](Scene& s) { s.camera.aperture_radius = 0.1f; }},
+    {gpu::FEATURE_ORTHOGRAPHIC, [](Scene& s) { s.camera.ymag = 2.0f; }},
     {gpu::FEATURE_MOTION,
      [](Scene& s) {
          s.camera.shutter_close = 1.0f;

@@ -164,11 +164,11 @@ TEST(GltfSamples, IgnoredFeaturesAreWarned) {
     EXPECT_TRUE(has_warning(load("valid/SimpleSkin.gltf"), "skins (1) ignored"));
     EXPECT_TRUE(has_warning(load("valid/SimpleMorph.gltf"), "morph targets ignored"));
     EXPECT_FALSE(has_warning(load("valid/BoxVertexColors.gltf"), "vertex colours"));
-    EXPECT_TRUE(has_warning(load("valid/Cameras.gltf"), "orthographic cameras (1) ignored"));
+    EXPECT_TRUE(load("valid/Cameras.gltf").warnings.empty()); // its orthographic camera is read
     EXPECT_TRUE(load("valid/Box.gltf").warnings.empty());
 }
 
-TEST(GltfSamples, CamerasGivesThePerspectiveCamera) {
+TEST(GltfSamples, CamerasGivesItsFirstCameraThePerspectiveOne) {
     Scene s = load("valid/Cameras.gltf");
     EXPECT_FALSE(s.default_camera);
     EXPECT_NEAR(s.camera.yfov, 0.7f, 1e-6f);
@@ -179,7 +179,8 @@ TEST(GltfSamples, CamerasGivesThePerspectiveCamera) {
     expect_vec(s.camera.right, {1, 0, 0});
     EXPECT_EQ(s.camera.aperture_radius, 0.0f);
     EXPECT_EQ(s.camera.focus_distance, 1.0f);
-    EXPECT_EQ(s.camera_names.size(), 1u);
+    EXPECT_EQ(s.camera.ymag, 0.0f);
+    EXPECT_EQ(s.camera_names.size(), 2u); // and the orthographic one after it
 }
 
 TEST(GltfSamples, AnimatedTriangleAtTimeZeroIsItsFirstKeyframe) {
@@ -451,9 +452,20 @@ TEST(GltfCameras, FirstCameraInTraversalWithObjectExtrasFirst) {
     expect_vec(s.camera.forward, {-1, 0, 0});
     expect_vec(s.camera.right, {0, 0, -1});
     expect_vec(s.camera.up, {0, 1, 0});
-    const std::vector<std::string> names = {"Alpha/Beta", "Beta/Gamma", "DeltaNode/Delta"};
+    EXPECT_EQ(s.camera.ymag, 0.0f); // perspective
+    const std::vector<std::string> names = {"Alpha/Beta", "Beta/Gamma", "DeltaNode/Delta",
+                                            "OrthoNode/Ortho"};
     EXPECT_EQ(s.camera_names, names);
-    EXPECT_TRUE(has_warning(s, "orthographic cameras (1) ignored"));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+}
+
+TEST(GltfCameras, AnOrthographicCameraGivesItsViewsHalfHeightAndAspect) {
+    // xmag 3, ymag 1.5: a view 6 x 3 scene units, ymag its half height, the image 2:1.
+    Scene s = load("drt/cameras.gltf", "Ortho");
+    EXPECT_EQ(s.camera.node_name, "OrthoNode");
+    EXPECT_FLOAT_EQ(s.camera.ymag, 1.5f);
+    EXPECT_FLOAT_EQ(s.camera.aspect, 2.0f);
+    expect_vec(s.camera.forward, {0, 0, -1});
 }
 
 TEST(GltfCameras, SelectionByNodeNameThenCameraName) {
@@ -480,8 +492,9 @@ TEST(GltfCameras, SelectionByNodeNameThenCameraName) {
 TEST(GltfCameras, UnknownCameraListsTheNames) {
     std::string msg = load_error("drt/cameras.gltf", "Nope");
     EXPECT_NE(msg.find("'Nope'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("Alpha/Beta, Beta/Gamma, DeltaNode/Delta"), std::string::npos) << msg;
-    EXPECT_NE(load_error("drt/cameras.gltf", "Ortho"), ""); // orthographic: not usable
+    EXPECT_NE(msg.find("Alpha/Beta, Beta/Gamma, DeltaNode/Delta, OrthoNode/Ortho"),
+              std::string::npos)
+        << msg;
     EXPECT_NE(load_error("valid/Box.gltf", "Any").find("none"), std::string::npos);
 }
 

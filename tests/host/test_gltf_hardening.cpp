@@ -422,6 +422,15 @@ TEST(GltfHardening, NumbersMustFitAFloat) {
     EXPECT_FLOAT_EQ(load_doc(doc).materials[1].emission.x, 0.1f * 4294967296.0f);
 }
 
+TEST(GltfHardening, AnIorOfZeroIsInfiniteAndBelowOneIsRefused) {
+    // material.KHR_materials_ior.schema.json: ior is 0 or >= 1; 0 is "positive infinity",
+    // where the Fresnel term "MUST evaluate to 1.0" (ShaderMaterials.FresnelIsOneForIorZero).
+    const char* ior = "/materials/0/extensions/KHR_materials_ior/ior";
+    EXPECT_EQ(load_doc(with(base_doc(), ior, 0)).materials[1].ior, drt::INFINITE_IOR);
+    EXPECT_FLOAT_EQ(load_doc(with(base_doc(), ior, 1)).materials[1].ior, 1.0f);
+    EXPECT_REFUSED(with(base_doc(), ior, 0.5).dump(), "ior must be 0 or >= 1");
+}
+
 TEST(GltfHardening, CamerasKeepTheirSchemaBounds) {
     // camera.perspective.schema.json: aspectRatio > 0, yfov > 0, znear > 0, zfar > znear;
     // camera.orthographic.schema.json: xmag, ymag != 0, zfar > znear >= 0; one projection only.
@@ -446,6 +455,9 @@ TEST(GltfHardening, CamerasKeepTheirSchemaBounds) {
     EXPECT_REFUSED(with(base_doc(), "/cameras/1", ortho).dump(), "zfar");
     ortho["orthographic"]["zfar"] = 2;
     EXPECT_EQ(refusal(with(base_doc(), "/cameras/1", ortho).dump()), "");
+    // Negative magnifications, which the schema allows ("SHOULD NOT"), would mirror the image.
+    ortho["orthographic"]["ymag"] = -1;
+    EXPECT_REFUSED(with(base_doc(), "/cameras/1", ortho).dump(), "xmag and ymag must be > 0");
 }
 
 TEST(GltfHardening, KeyTimesIncreaseStrictlyFromZero) {

@@ -181,6 +181,22 @@ TEST(Cli, BadInputIsRefusedWithOneLine) {
     expect_refusal("", out);
 }
 
+TEST(Cli, AnOutputThatIsADirectoryIsRefusedBeforeRendering) {
+    // Once found only when the finished image was renamed onto it, with the message of a later
+    // call ("cannot write DIR: Success").
+    const std::string dir = cli_scratch("out_dir");
+    std::filesystem::create_directories(dir);
+    const std::string ok = data + "valid/Triangle.gltf --background 0,0,0";
+    for (const char* flag : {"--out ", "--png ", "--stats "}) {
+        const std::string out = std::string(flag) == "--out " ? "" : " --out " + cli_scratch("d.exr");
+        CliRun r = run_drt("render " + ok + out + " " + flag + dir);
+        EXPECT_EQ(r.code, 1) << flag;
+        EXPECT_EQ(r.err, "drt: error: cannot write " + dir + ": it is a directory\n") << flag;
+        EXPECT_TRUE(std::filesystem::is_directory(dir));
+        EXPECT_FALSE(std::filesystem::exists(cli_scratch("d.exr")));
+    }
+}
+
 TEST(Cli, EnvironmentMapsFromExrAndHdrAgreeAndScaleWithTheIntensity) {
     // The same 4 x 2 map as OpenEXR and as Radiance RGBE (flat scanlines, values exact in
     // RGBE: m 2^(e - 136) with m = 128 gives 2^(e - 129)): the renders are the same bytes.

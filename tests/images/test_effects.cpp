@@ -222,6 +222,87 @@ TEST(DepthOfField, PlaneOfFocusStaysAsSharpAsAPinhole) {
     EXPECT_LT(mean_red(lens, 16, 0, 17, 8), 0.4);
 }
 
+// ---- Orthographic camera --------------------------------------------------------------------
+
+// An emissive unit square facing +Z at depth z, seen by an orthographic camera at z = 5
+// looking down -Z with ymag 1: a 64 x 32 image spans 4 x 2 scene units, 1/16 a pixel, so the
+// square covers exactly pixels [24, 40) x [8, 24), its edges on pixel borders.
+Scene ortho_square(float z) {
+    Scene s;
+    s.materials.push_back(emitter(vec3(1.0f)));
+    quad(s, vec3(-0.5f, -0.5f, z), vec3(1, 0, 0), vec3(0, 1, 0), 0);
+    s.camera = camera_at(vec3(0, 0, 5), 0.5f);
+    s.camera.ymag = 1.0f;
+    return s;
+}
+
+RenderSettings ortho_settings() {
+    RenderSettings rs;
+    rs.width = 64;
+    rs.height = 32;
+    rs.spp = 64;
+    rs.max_bounces = 0;
+    return rs;
+}
+
+bool in_ortho_square(uint32_t x, uint32_t y) { return x >= 24 && x < 40 && y >= 8 && y < 24; }
+
+TEST(Orthographic, ASquareCoversTheSamePixelsAtAnyDistance) {
+    // Parallel rays: the square's image is 16 x 16 pixels however far it is (a perspective
+    // camera would shrink it tenfold from 5 to 50 units away). An emitter behind the camera's
+    // plane (z = 6, facing it) is not seen: the rays start on the view rectangle.
+    for (float z : {0.0f, -45.0f}) {
+        Scene s = ortho_square(z);
+        quad(s, vec3(-4, -4, 6), vec3(0, 8, 0), vec3(8, 0, 0), 0); // front along -Z
+        Image im = render(s, ortho_settings());
+        for (uint32_t y = 0; y < 32; ++y)
+            for (uint32_t x = 0; x < 64; ++x)
+                ASSERT_EQ(pixel(im, x, y).x, in_ortho_square(x, y) ? 1.0f : 0.0f)
+                    << "z " << z << " pixel " << x << ", " << y;
+    }
+}
+
+TEST(Orthographic, ATelecentricLensBlursOnlyOffThePlaneOfFocus) {
+    // Thin lens of radius a = 0.25 in front of the orthographic view, focused 5 units ahead
+    // (pbrt-v3 6.2.3 does the same for its orthographic camera). The ray from lens point l
+    // through the focus point of film point p meets depth d at p + l (1 - d / f): on the plane
+    // of focus (d = f) every lens point sees the pinhole's point, so the image stays sharp;
+    // at d = 2 f it is blurred by the lens disc itself, radius a = 4 pixels, and keeps its
+    // total (each film point's rays spread the same disc). The square's centre, 8 pixels from
+    // its edges, stays 1.
+    RenderSettings rs = ortho_settings();
+    rs.spp = 256;
+    for (float z : {0.0f, -5.0f}) {
+        Scene s = ortho_square(z);
+        s.camera.aperture_radius = 0.25f;
+        s.camera.focus_distance = 5.0f;
+        Image im = render(s, rs);
+        double total = 0.0, outside = 0.0;
+        for (uint32_t y = 0; y < 32; ++y)
+            for (uint32_t x = 0; x < 64; ++x) {
+                const float v = pixel(im, x, y).x;
+                total += v;
+                if (!in_ortho_square(x, y)) outside += v;
+                // Beyond the disc's reach of the square nothing, at its centre everything.
+                if (x + 5 <= 24 || x >= 40 + 5 || y + 5 <= 8 || y >= 24 + 5) {
+                    EXPECT_EQ(v, 0.0f) << x << ", " << y;
+                }
+                if (x >= 29 && x < 35 && y >= 13 && y < 19) {
+                    EXPECT_EQ(v, 1.0f) << x << ", " << y;
+                }
+            }
+        if (z == 0.0f) {
+            EXPECT_LT(outside, 1.0) << "in focus: sharp";
+        } else {
+            // What the disc of radius r = 4 carries out of the 16 x 16 square: 2 r / (3 pi)
+            // a unit of straight edge, 54.3 for the four edges, less at the corners: 51.77
+            // (the disc's offsets integrated over the square, 4 million Monte Carlo points).
+            EXPECT_NEAR(outside, 51.77, 1.0);
+        }
+        EXPECT_NEAR(total, 256.0, 256.0 * 0.02) << "z " << z; // the square's 16 x 16 pixels
+    }
+}
+
 // ---- Metal and glass ------------------------------------------------------------------------
 
 Scene furnace_sphere(Material m) {

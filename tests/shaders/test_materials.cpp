@@ -59,5 +59,20 @@ TEST(ShaderMaterials, FresnelAtNormalIncidenceIsTheSquaredRatio) {
     EXPECT_NEAR(res[4].reflectance, 0.04, 1e-6);
 }
 
+TEST(ShaderMaterials, FresnelIsOneForIorZero) {
+    // KHR_materials_ior's ior 0 means an infinite index, where Fresnel must be 1; the loader
+    // stands INFINITE_IOR for it. Exactly 1 from either side at every angle a float cosine
+    // takes, grazing included, so no ray is ever refracted into (or out of) such a surface.
+    std::vector<gpu::FresnelCase> cases;
+    for (float c : {1.0f, 0.9f, 0.5f, 0.1f, 1e-3f, 1e-6f, 1e-9f, 0.0f}) {
+        cases.push_back({c, 1.0f, INFINITE_IOR, 0});
+        cases.push_back({c, INFINITE_IOR, 1.0f, 0});
+    }
+    auto res = run_cases<gpu::FresnelResult>(DRT_SPIRV(materials_spv), cases, cases.size());
+    for (size_t i = 0; i < cases.size(); ++i)
+        EXPECT_EQ(res[i].reflectance, 1.0f) << "cos " << cases[i].cos_i << " from "
+                                            << (i % 2 ? "inside" : "outside");
+}
+
 } // namespace
 } // namespace drt::test

@@ -182,7 +182,7 @@ def cameras():
         perspective("Gamma"),
         perspective("Delta", {"other": 1}, aspect=None),
         {"type": "orthographic", "name": "Ortho",
-         "orthographic": {"xmag": 1, "ymag": 1, "znear": 0.1, "zfar": 10}}]
+         "orthographic": {"xmag": 3, "ymag": 1.5, "znear": 0.1, "zfar": 10}}]
     alpha = b.node(name="Alpha", camera=0, translation=[1, 2, 3], rotation=[0, q, 0, q],
                    scale=[3, 3, 3],
                    extras={"drt": {"apertureRadius": 9.0, "focusDistance": 9.0}})
