@@ -181,13 +181,17 @@ void decode_attributes(const PrimitivePlan& plan, const Material& material, Deco
         for (size_t v = 0; v < vertices; ++v)
             tangents[v] = glm::vec4(t[4 * v], t[4 * v + 1], t[4 * v + 2], t[4 * v + 3] < 0 ? -1 : 1);
     } else if (material.normal_texture.used() && uv[material.normal_texture.texcoord]) {
-        // No TANGENT: generated from the normal texture's UVs over the primitive's triangles.
+        // No TANGENT: generated from "the texture coordinates associated with the normal
+        // texture" (glTF 2.0, 3.7.2.1) over the primitive's triangles: those its texels are
+        // read at, so through its KHR_texture_transform, whose rotation or flip turns the
+        // tangent frame with the texture (its offset and a positive scale change nothing).
         const std::vector<float>& u = *uv[material.normal_texture.texcoord];
+        const glm::mat3x2& uv_map = material.normal_texture.transform;
         std::vector<glm::vec3> p(vertices), n;
         std::vector<glm::vec2> t(vertices);
         for (size_t v = 0; v < vertices; ++v) {
             p[v] = glm::vec3(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
-            t[v] = glm::vec2(u[2 * v], u[2 * v + 1]);
+            t[v] = uv_map * glm::vec3(u[2 * v], u[2 * v + 1], 1.0f);
         }
         if (!nor.empty()) {
             n.resize(vertices);

@@ -247,6 +247,35 @@ TEST(GltfTextures, GeneratedTangentOfAnUprightQuadIsAlongUWithHandednessOne) {
     EXPECT_EQ(t.w, -1.0f);
 }
 
+TEST(GltfTextures, GeneratedTangentsTurnWithTheNormalTexturesTransform) {
+    // The normal texture read through KHR_texture_transform rotated pi/2: u' = v, v' = -u (the
+    // extension's R, as above), so u' runs along +Z on the default quad (v does) and the
+    // image's up (-v' = +u) along +X = N x T: the tangent frame turns with the texture,
+    // handedness one (a rotation keeps it). The base-colour texture's transform has no say.
+    json doc = textured_quad({{"uri", drt::test::png_data_uri(2, 2, kPixels)}});
+    doc["extensionsUsed"] = {"KHR_texture_transform"};
+    doc["materials"][0]["normalTexture"] = {
+        {"index", 0},
+        {"extensions", {{"KHR_texture_transform", {{"rotation", std::numbers::pi / 2}}}}}};
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        {"KHR_texture_transform", {{"rotation", std::numbers::pi}, {"scale", {-1.0, 2.0}}}}};
+    const Scene s = load_doc(doc);
+    ASSERT_EQ(s.attributes.size(), 2u);
+    for (const drt::TriangleAttributes& a : s.attributes)
+        for (const glm::vec4& t : a.tangent) {
+            EXPECT_NEAR(t.x, 0.0f, 1e-6f);
+            EXPECT_NEAR(t.y, 0.0f, 1e-6f);
+            EXPECT_NEAR(t.z, 1.0f, 1e-6f);
+            EXPECT_EQ(t.w, 1.0f);
+        }
+    // A flip (scale -1 in u') mirrors the frame: u' along -X, handedness -1.
+    doc["materials"][0]["normalTexture"]["extensions"] = {
+        {"KHR_texture_transform", {{"scale", {-1.0, 1.0}}}}};
+    const glm::vec4 t = load_doc(doc).attributes[0].tangent[0];
+    EXPECT_NEAR(t.x, -1.0f, 1e-6f);
+    EXPECT_EQ(t.w, -1.0f);
+}
+
 TEST(GltfTextures, FileTangentsAndColoursAreKeptAndAMirrorFlipsHandedness) {
     Quad q;
     q.tangents = true;
