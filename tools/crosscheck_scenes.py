@@ -22,6 +22,11 @@ Conventions of the conversion (docs/conventions.md on drt's side, Mitsuba 3's pl
   cos; they agree inside the inner cone only);
 - camera: yfov -> `perspective` / `thinlens` fov (degrees) with fov_axis "y", to_world =
   look_at(eye, target, +Y); apertureRadius/focusDistance -> aperture_radius/focus_distance;
+  orthographic ymag -> `orthographic`, whose view is x in [-1, 1] and y in [-1 / aspect,
+  1 / aspect] of camera space, with to_world = look_at(...) x scale(s, s, 1), s = ymag x
+  aspect (so 2 ymag high, as drt's); Mitsuba starts its rays at near_clip 0.01 beyond drt's
+  view plane. Mitsuba 3 has no telecentric lens (Mitsuba 0.6 had): drt's orthographic thin
+  lens is tested against its analytic blur alone (tests/images/test_effects.cpp);
 - background rgb -> `constant` emitter;
 - environment map (env: a function of the unit direction, sampled into a W x H
   latitude-longitude EXR per renderer, at the directions where each puts its pixel centres:
@@ -106,9 +111,11 @@ class Scene:
         self.lights.append(dict(kind="spot", position=position, target=target,
                                 intensity=intensity, inner=inner, outer=outer, color=color))
 
-    def set_camera(self, eye, target, yfov=0.7, aperture=0.0, focus=None, shutter=None):
+    def set_camera(self, eye, target, yfov=0.7, aperture=0.0, focus=None, shutter=None,
+                   ymag=None):
+        """ymag: an orthographic camera, the view 2 ymag high (yfov unused)."""
         self.camera = dict(eye=eye, target=target, yfov=yfov, aperture=aperture, focus=focus,
-                           shutter=shutter)
+                           shutter=shutter, ymag=ymag)
 
     # ---- glTF (drt) ----------------------------------------------------------------------
     def write_gltf(self, path):
@@ -147,7 +154,7 @@ class Scene:
         c = self.camera
         g.camera("camera", list(c["eye"]), list(c["target"]), yfov=c["yfov"],
                  aspect=self.width / self.height, aperture=c["aperture"], focus=c["focus"],
-                 shutter=c.get("shutter"))
+                 shutter=c.get("shutter"), ymag=c.get("ymag"))
         if self.background is not None:
             g.background(self.background)
         g.write(path)
@@ -312,13 +319,19 @@ class Scene:
                                 "to_world": mi.ScalarTransform4f().rotate([0, 1, 0],
                                                                           self.env["rotate"])}
         c = self.camera
-        sensor = {"type": "perspective" if c["aperture"] <= 0.0 else "thinlens",
-                  "fov": math.degrees(c["yfov"]), "fov_axis": "y",
-                  "to_world": T().look_at(origin=c["eye"], target=c["target"], up=[0, 1, 0]),
-                  "sampler": {"type": "multijitter", "sample_count": spp, "seed": seed},
-                  "film": {"type": "hdrfilm", "width": self.width, "height": self.height,
-                           "pixel_format": "rgb", "rfilter": {"type": "box"}}}
-        if c["aperture"] > 0.0:
+        look = T().look_at(origin=c["eye"], target=c["target"], up=[0, 1, 0])
+        lens = c["aperture"] > 0.0
+        if c.get("ymag"):
+            assert not lens, "Mitsuba 3 has no telecentric lens"
+            s = c["ymag"] * self.width / self.height
+            sensor = {"type": "orthographic", "to_world": look @ T().scale([s, s, 1.0])}
+        else:
+            sensor = {"type": "thinlens" if lens else "perspective",
+                      "fov": math.degrees(c["yfov"]), "fov_axis": "y", "to_world": look}
+        sensor["sampler"] = {"type": "multijitter", "sample_count": spp, "seed": seed}
+        sensor["film"] = {"type": "hdrfilm", "width": self.width, "height": self.height,
+                          "pixel_format": "rgb", "rfilter": {"type": "box"}}
+        if lens:
             sensor["aperture_radius"] = float(c["aperture"])
             sensor["focus_distance"] = float(c["focus"])
         d["sensor"] = sensor
@@ -460,6 +473,19 @@ def thin_lens():
         z = 0.5 if i % 2 == 0 else (2.0 if i == 1 else -1.5)
         s.sphere([x, 0.25, z], 0.25, m)
     s.set_camera([0, 0.25, 4.5], [0, 0.25, 0], yfov=1.2, aperture=0.2, focus=4.0)
+    return s
+
+
+def orthographic():
+    s = Scene("orthographic", "an orthographic camera (ymag 1.1, a 3:2 image) looking down "
+              "and across a lit floor at a box, spheres and a mirror sphere at several depths",
+              width=96, height=64, bounces=(4,))
+    _floor_and_light(s)
+    s.box([-1.6, 0, -1.2], [-0.9, 0.8, -0.5], s.material("red", (0.8, 0.15, 0.1)))
+    s.sphere([0.3, 0.35, 0.4], 0.35, s.material("blue", (0.2, 0.3, 0.8)))
+    s.sphere([1.2, 0.45, -0.9], 0.45, s.material("mirror", (0.9, 0.9, 0.9), metallic=1.0,
+                                                  roughness=0.0))
+    s.set_camera([1.5, 2.5, 4.0], [0, 0.4, -0.3], ymag=1.1)
     return s
 
 
@@ -723,8 +749,8 @@ def combined():
     return s
 
 
-ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, point_light,
-       directional_light, spot_inner, spot_penumbra, background, environment_map, bitmap_texture,
+ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, orthographic,
+       point_light, directional_light, spot_inner, spot_penumbra, background, environment_map, bitmap_texture,
        emissive_sphere,
        emitter_sides, aspect,
        metal_mix, glass_tinted, smooth_normals, combined]

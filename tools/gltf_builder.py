@@ -141,11 +141,18 @@ class Gltf:
                          extras={"drt": {"sphere": {"radius": radius, "material": material}}})
 
     def camera(self, name, eye, target, yfov=0.7, aspect=None, aperture=0.0, focus=None,
-               shutter=None):
-        cam = {"type": "perspective", "name": name,
-               "perspective": {"yfov": yfov, "znear": 0.01}}
-        if aspect:
-            cam["perspective"]["aspectRatio"] = aspect
+               shutter=None, ymag=None):
+        """A perspective camera of vertical field yfov, or with ymag an orthographic one whose
+        view is 2 ymag high and 2 ymag aspect wide."""
+        if ymag:
+            cam = {"type": "orthographic", "name": name,
+                   "orthographic": {"xmag": ymag * (aspect or 1.0), "ymag": ymag,
+                                    "znear": 0.01, "zfar": 1000.0}}
+        else:
+            cam = {"type": "perspective", "name": name,
+                   "perspective": {"yfov": yfov, "znear": 0.01}}
+            if aspect:
+                cam["perspective"]["aspectRatio"] = aspect
         drt = {}
         if aperture > 0.0:
             drt["apertureRadius"] = aperture

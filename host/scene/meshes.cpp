@@ -35,18 +35,42 @@ PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::se
     plan.mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
     if (plan.mode > TINYGLTF_MODE_TRIANGLE_FAN)
         fail(where + ": unknown mode " + std::to_string(p.mode));
+    // KHR_mesh_quantization widens the component types of POSITION, NORMAL, TANGENT and
+    // TEXCOORD_n to 8- and 16-bit integers (read as floats, normalized or not: accessors.cpp);
+    // the dequantizing scale and offset are the nodes' transforms and the textures'
+    // KHR_texture_transform, which drt applies anyway.
+    const bool quantized = std::count(m.extensionsUsed.begin(), m.extensionsUsed.end(),
+                                      "KHR_mesh_quantization") > 0;
+    const std::string or_quantized = quantized ? "" : " (KHR_mesh_quantization allows more)";
+    auto small_int = [](const tinygltf::Accessor& a, bool unsigned_too) {
+        return a.componentType == kByte || a.componentType == kShort ||
+               (unsigned_too && (a.componentType == kUByte || a.componentType == kUShort));
+    };
     for (const auto& [name, index] : p.attributes) {
         const auto& a = accessor_ref(m, index, unknown, where + " attribute " + name);
-        if (name == "POSITION" || name == "NORMAL") {
-            if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != kFloat)
-                fail(where + ": " + name + " must be VEC3 FLOAT");
-            (name == "POSITION" ? plan.position : plan.normal) = index;
+        if (name == "POSITION") {
+            // Quantized: any 8- or 16-bit integer, normalized or not.
+            if (a.type != TINYGLTF_TYPE_VEC3 ||
+                !(a.componentType == kFloat || (quantized && small_int(a, true))))
+                fail(where + ": POSITION must be VEC3 FLOAT" +
+                     (quantized ? " or 8/16-bit integers" : or_quantized));
+            plan.position = index;
+        } else if (name == "NORMAL") {
+            // Quantized: normalized signed byte or short.
+            if (a.type != TINYGLTF_TYPE_VEC3 ||
+                !(a.componentType == kFloat || (quantized && a.normalized && small_int(a, false))))
+                fail(where + ": NORMAL must be VEC3 FLOAT" +
+                     (quantized ? " or normalized byte/short" : or_quantized));
+            plan.normal = index;
         } else if (name == "TEXCOORD_0" || name == "TEXCOORD_1") {
-            // VEC2 of float or normalized unsigned byte / short (spec 3.7.2.1).
+            // VEC2 of float or normalized unsigned byte / short (spec 3.7.2.1); quantized, any
+            // 8- or 16-bit integer, normalized or not.
             if (a.type != TINYGLTF_TYPE_VEC2 ||
                 !(a.componentType == kFloat ||
-                  (a.normalized && (a.componentType == kUByte || a.componentType == kUShort))))
-                fail(where + ": " + name + " must be VEC2 float or normalized unsigned byte/short");
+                  (a.normalized && (a.componentType == kUByte || a.componentType == kUShort)) ||
+                  (quantized && small_int(a, true))))
+                fail(where + ": " + name + " must be VEC2 float or normalized unsigned byte/short" +
+                     (quantized ? " or 8/16-bit integers" : or_quantized));
             plan.texcoord[name == "TEXCOORD_1"] = index;
         } else if (name == "COLOR_0") {
             if ((a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4) ||
@@ -57,8 +81,11 @@ PrimitivePlan plan_primitive(const Model& m, size_t mi, size_t pi, const std::se
         } else if (name.rfind("COLOR_", 0) == 0 || name.rfind("TEXCOORD_", 0) == 0) {
             warnings.add("vertex colours and texture coordinates beyond COLOR_0, TEXCOORD_1 ignored");
         } else if (name == "TANGENT") {
-            if (a.type != TINYGLTF_TYPE_VEC4 || a.componentType != kFloat)
-                fail(where + ": TANGENT must be VEC4 FLOAT");
+            // Quantized: normalized signed byte or short.
+            if (a.type != TINYGLTF_TYPE_VEC4 ||
+                !(a.componentType == kFloat || (quantized && a.normalized && small_int(a, false))))
+                fail(where + ": TANGENT must be VEC4 FLOAT" +
+                     (quantized ? " or normalized byte/short" : or_quantized));
             plan.tangent = index;
         } else if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) {
             warnings.add("skinning attributes ignored");
