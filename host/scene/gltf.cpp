@@ -128,7 +128,8 @@ json parse_json(const std::string& text) {
 // does not make: the JSON's depth and size on its raw text (json_scan.cpp), then its schema
 // (gltf_schema.cpp), which may rewrite it. External files are read as `access` allows.
 Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
-                  std::set<int>& unknown_type_accessors, ImageStore& images, Warnings& warnings) {
+                  std::set<int>& unknown_type_accessors, DracoIndices& draco_indices,
+                  ImageStore& images, Warnings& warnings) {
     const bool glb = is_glb(bytes);
     GlbJson chunk{0, bytes.size()};
     if (glb) chunk = glb_json_chunk(bytes);
@@ -142,6 +143,7 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
         json doc = parse_json(text);
         SchemaReport report = check_schema(doc);
         unknown_type_accessors = std::move(report.unknown_type_accessors);
+        draco_indices = std::move(report.draco_indices);
         if (report.changed) {
             text = doc.dump();
             if (glb) bytes = rebuild_glb(bytes, chunk, text);
@@ -242,9 +244,11 @@ namespace {
 Scene load(std::vector<unsigned char> bytes, gltf::FileAccess access, const LoadOptions& options) {
     gltf::Warnings warnings;
     std::set<int> unknown_type_accessors;
+    gltf::DracoIndices draco_indices;
     gltf::ImageStore images;
-    gltf::Model model =
-        gltf::parse_model(std::move(bytes), access, unknown_type_accessors, images, warnings);
+    gltf::Model model = gltf::parse_model(std::move(bytes), access, unknown_type_accessors,
+                                          draco_indices, images, warnings);
+    gltf::decode_draco(model, draco_indices);
     Scene scene = gltf::build_scene(model, unknown_type_accessors, images, options, warnings);
     scene.warnings = std::move(warnings.list);
     return scene;

@@ -13,7 +13,7 @@ namespace drt {
 
 struct LoadOptions {
     // `--camera NAME`: matches a camera node's name first, then a camera's name; an unknown
-    // name is an Error. Empty: the first node with a (perspective) camera in the scene.
+    // name is an Error. Empty: the first node with a camera in the scene.
     std::string camera;
     // Triangles the scene may have after instancing (limits.h, kMaxSceneTriangles); the fuzz
     // targets lower it to keep each input within their memory limit.

@@ -112,6 +112,16 @@ std::vector<uint32_t> read_uints(const Model& m, size_t i);
 const tinygltf::Accessor& accessor_ref(const Model& m, int i, const std::set<int>& unknown,
                                        const std::string& where);
 
+// ---- draco.cpp: KHR_draco_mesh_compression ---------------------------------------------------
+
+// The index accessors of Draco-compressed primitives, by (mesh, primitive), which the schema
+// check keeps out of tinygltf's sight (SchemaReport::draco_indices).
+using DracoIndices = std::map<std::pair<size_t, size_t>, int>;
+// Decodes every Draco-compressed primitive into buffers of its own and points its accessors at
+// them, its indices given back from `indices` (the extension is then removed from the
+// primitive); before the accessors are validated.
+void decode_draco(Model& m, const DracoIndices& indices);
+
 // ---- extras.cpp: extras.drt and extension objects ---------------------------------------------
 
 // extras.drt (or an extension object): nullptr when absent, Error when not an object.

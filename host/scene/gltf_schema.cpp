@@ -20,7 +20,8 @@ namespace drt::gltf {
 // The extensions drt implements; a file may require only these.
 const std::set<std::string> kImplementedExtensions = {
     "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-    "KHR_materials_ior", "KHR_texture_transform", "KHR_mesh_quantization"};
+    "KHR_materials_ior", "KHR_texture_transform", "KHR_mesh_quantization",
+    "KHR_draco_mesh_compression"};
 
 int64_t integer_of(const json& v) {
     if (v.is_number_unsigned()) {

@@ -10,6 +10,7 @@
 
 #include <limits>
 #include <optional>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -31,6 +32,10 @@ struct SchemaReport {
     std::set<int> unknown_type_accessors;
     // The relative paths (percent-decoded) that buffers and images name.
     std::vector<std::string> buffer_files, image_files;
+    // The index accessors of Draco-compressed primitives, by (mesh, primitive): taken out of
+    // the primitive for tinygltf, which wants every index accessor backed by a bufferView (a
+    // Draco one has none until decode_draco gives it one); decode_draco puts them back.
+    std::map<std::pair<size_t, size_t>, int> draco_indices;
 };
 
 // Checks the document and rewrites what must be rewritten for tinygltf (see SchemaReport).
@@ -107,6 +112,8 @@ class Schema {
     void images_samplers_textures();
     void materials();
     void meshes();
+    void draco(json& primitive, const json& attributes, const std::string& place, size_t mesh,
+               size_t primitive_index);
     void nodes();
     void node_extras(json& node, const std::string& place);
     // extras.drt of an object: nullptr when absent, Error when not an object.

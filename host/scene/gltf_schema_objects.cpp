@@ -256,9 +256,11 @@ void Schema::materials() {
 void Schema::meshes() {
     const json* accessors = member(doc_, "accessors"); // an array of objects, accessors()
     const size_t na = count("accessors");
+    size_t mesh = 0;
     for (auto& [m, p] : objects(doc_, "meshes", "", false)) {
         common(*m, p);
         numbers(*m, "weights", p, 0, SIZE_MAX);
+        size_t primitive = 0;
         for (auto& [pr, q] : objects(*m, "primitives", p, true)) {
             common(*pr, q, false);
             json* attributes = object(*pr, "attributes", q, true);
@@ -279,7 +281,33 @@ void Schema::meshes() {
             for (auto& [t, tq] : objects(*pr, "targets", q, false))
                 for (auto& [name, v] : t->items())
                     index_value(v, tq + "." + name, "accessors", na);
+            draco(*pr, *attributes, q, mesh, primitive);
+            ++primitive;
         }
+        ++mesh;
+    }
+}
+
+// KHR_draco_mesh_compression on a primitive: its bufferView, and its attributes, each the id
+// of a Draco attribute and one of the primitive's. Its indices wait in the report (see
+// SchemaReport::draco_indices) while tinygltf parses.
+void Schema::draco(json& primitive, const json& attributes, const std::string& place, size_t mesh,
+                   size_t primitive_index) {
+    json* ext = member(primitive, "extensions");
+    json* d = ext ? member(*ext, "KHR_draco_mesh_compression") : nullptr;
+    if (!d) return;
+    const std::string q = at(at(place, "extensions"), "KHR_draco_mesh_compression");
+    if (!d->is_object()) fail(q + ": " + describe(*d) + " is not an object");
+    index(*d, "bufferView", q, "bufferViews", count("bufferViews"), true);
+    for (auto& [name, v] : object(*d, "attributes", q, true)->items()) {
+        const std::string a = at(q, "attributes") + "." + name;
+        if (integer_value(v, a) < 0) fail(a + ": " + describe(v) + " is not a Draco attribute id");
+        if (!attributes.contains(name)) fail(a + ": the primitive has no " + name + " attribute");
+    }
+    if (json* indices = member(primitive, "indices")) {
+        report_.draco_indices[{mesh, primitive_index}] = int(integer_of(*indices));
+        primitive.erase("indices");
+        report_.changed = true;
     }
 }
 

@@ -1,6 +1,7 @@
 // Image tests: whole renders of small analytic scenes, in process on the Vulkan device, each
 // compared with a value derived by hand (the derivation is in the comment above it).
 #include "images/helpers.h"
+#include "scene/gltf.h"
 
 namespace drt::test {
 namespace {
@@ -133,6 +134,39 @@ TEST(Images, FrameSplitDoesNotChangeTheImage) {
         EXPECT_LT(max_diff, 1e-5) << "sampler " << sampler;
         EXPECT_GT(total, 0.0);
     }
+}
+
+// KHR_draco_mesh_compression end to end: the scene of tests/data/gltf/draco rendered from its
+// plain file and from its Draco-compressed one (host/scene/draco.cpp; tests/host/test_draco.cpp
+// checks the triangles). Quantised geometry moves hit points by ~1e-5, which decorrelates some
+// paths from their plain twins: the two images may differ by up to the noise of two seeds,
+// never by more (a bias would add to it), and their means agree.
+TEST(Images, ADracoCompressedSceneRendersAsItsPlainOne) {
+    const std::string dir = std::string(DRT_TEST_DATA) + "/gltf/draco/";
+    const Scene plain = load_gltf(dir + "lit_sphere.gltf");
+    const Scene draco = load_gltf(dir + "lit_sphere_draco.gltf");
+    RenderSettings rs;
+    rs.width = rs.height = 64;
+    rs.spp = 64;
+    const Image a = render(plain, rs), b = render(draco, rs);
+    rs.seed = 1;
+    const Image c = render(plain, rs);
+    auto rel_mse = [](const Image& x, const Image& ref) {
+        double e = 0, sx = 0, sr = 0;
+        for (size_t i = 0; i < x.rgba.size(); i += 4)
+            for (int k = 0; k < 3; ++k) {
+                const double d = x.rgba[i + k] - ref.rgba[i + k];
+                e += d * d / (double(ref.rgba[i + k]) * ref.rgba[i + k] + 0.01);
+                sx += x.rgba[i + k], sr += ref.rgba[i + k];
+            }
+        return std::make_pair(e / (x.rgba.size() / 4 * 3), sx / sr);
+    };
+    const auto [draco_error, draco_ratio] = rel_mse(b, a);
+    const auto [seed_error, seed_ratio] = rel_mse(c, a);
+    EXPECT_GT(seed_error, 0.0);
+    EXPECT_LT(draco_error, 1.3 * seed_error) << draco_error << " against " << seed_error;
+    EXPECT_NEAR(draco_ratio, 1.0, 0.01);
+    EXPECT_NEAR(seed_ratio, 1.0, 0.01);
 }
 
 } // namespace

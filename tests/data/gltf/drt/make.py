@@ -307,8 +307,8 @@ def broken_geometry():
         f.write(text + "\n")
 
     b = Builder()
-    b.doc["extensionsUsed"] = ["KHR_draco_mesh_compression"]
-    b.doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    b.doc["extensionsUsed"] = ["EXT_meshopt_compression"]
+    b.doc["extensionsRequired"] = ["EXT_meshopt_compression"]
     b.scene([])
     write("unknown_required_extension.gltf", b.finish())
 
