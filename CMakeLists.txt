@@ -21,6 +21,7 @@ find_package(draco REQUIRED) # Debian libdraco-dev: KHR_draco_mesh_compression (
 find_package(SPIRV-Tools-opt REQUIRED) # Debian spirv-tools: freezing specialisation constants (host/vk/specialize.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp) # Debian libwebp-dev: EXT_texture_webp
 find_package(GTest REQUIRED)
 find_program(GLSLANG glslangValidator REQUIRED)
 
@@ -147,7 +148,7 @@ target_compile_options(drt_core PRIVATE ${DRT_WARNINGS})
 target_compile_definitions(drt_core PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
 target_link_libraries(drt_core PUBLIC Vulkan::Vulkan glm::glm ${DRT_TINYGLTF}
                       nlohmann_json::nlohmann_json PkgConfig::STB OpenEXR::OpenEXR glfw
-                      SPIRV-Tools-opt draco::draco)
+                      SPIRV-Tools-opt draco::draco PkgConfig::WEBP)
 
 add_executable(drt host/app/main.cpp)
 target_compile_options(drt PRIVATE ${DRT_WARNINGS})

@@ -200,7 +200,17 @@ void Schema::cameras() {
 void Schema::images_samplers_textures() {
     for (auto& [im, p] : objects(doc_, "images", "", false)) {
         common(*im, p);
-        if (string(*im, "uri", p, false)) uri(*im, p, report_.image_files);
+        if (string(*im, "uri", p, false)) {
+            uri(*im, p, report_.image_files);
+            // tinygltf decodes the data URIs of the types it knows only; a WebP's base64 is
+            // handed to it as plain bytes (decode_image tells WebP by its magic).
+            const std::string webp = "data:image/webp;base64,";
+            std::string& u = (*im)["uri"].get_ref<std::string&>();
+            if (u.rfind(webp, 0) == 0) {
+                u = "data:application/octet-stream;base64," + u.substr(webp.size());
+                report_.changed = true;
+            }
+        }
         string(*im, "mimeType", p, false);
         index(*im, "bufferView", p, "bufferViews", count("bufferViews"), false);
     }
@@ -213,6 +223,13 @@ void Schema::images_samplers_textures() {
         common(*t, p);
         index(*t, "sampler", p, "samplers", count("samplers"), false);
         index(*t, "source", p, "images", count("images"), false);
+        // EXT_texture_webp: a WebP image to use in place of (or without) the core source.
+        if (json* ext = member(*t, "extensions"))
+            if (json* webp = member(*ext, "EXT_texture_webp")) {
+                const std::string q = at(at(p, "extensions"), "EXT_texture_webp");
+                if (!webp->is_object()) fail(q + ": " + describe(*webp) + " is not an object");
+                index(*webp, "source", q, "images", count("images"), true);
+            }
     }
 }
 

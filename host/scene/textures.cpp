@@ -1,15 +1,18 @@
 // textures.cpp — glTF images, samplers and textures (glTF 2.0 spec 3.8) as the Scene's Image8
 // and Texture, and a material's textureInfo (3.9.3) with KHR_texture_transform as a
 // TextureSlot. Images are decoded by stb_image (PNG and JPEG, the two formats core glTF
-// allows; anything else stb decodes is taken too) to 8-bit RGBA while tinygltf parses, from a
-// data URI, a file inside the scene's folder (files.cpp's policy) or a GLB buffer view. An
-// image that is missing or does not decode is one warning naming it, and the materials that
-// use it fall back to their factors (docs/conventions.md, "Textures").
+// allows; anything else stb decodes is taken too) or, for EXT_texture_webp's WebP images, by
+// libwebp, to 8-bit RGBA while tinygltf parses, from a data URI, a file inside the scene's
+// folder (files.cpp's policy) or a GLB buffer view. An image that is missing or does not
+// decode is one warning naming it, and the materials that use it fall back to their factors
+// (docs/conventions.md, "Textures").
 #include "scene/gltf_internal.h"
 
 #include <stb_image.h>
+#include <webp/decode.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace drt::gltf {
 
@@ -19,6 +22,17 @@ std::string image_name(const tinygltf::Image& im, size_t i) {
     if (!im.name.empty()) return "image '" + im.name + "'";
     if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) return "image \"" + im.uri + "\"";
     return "image " + str(i);
+}
+
+// The image a texture samples: EXT_texture_webp's WebP where the texture has one (the core
+// source is then the fallback for viewers without WebP), else the core source; -1 for none.
+// The schema check has made the extension's source an index into the images.
+int texture_source(const tinygltf::Texture& t) {
+    auto webp = t.extensions.find("EXT_texture_webp");
+    if (webp != t.extensions.end() && webp->second.Has("source") &&
+        webp->second.Get("source").IsInt())
+        return webp->second.Get("source").Get<int>();
+    return t.source;
 }
 
 } // namespace
@@ -35,6 +49,28 @@ bool decode_image(tinygltf::Image* image, const int index, std::string*, std::st
         return true; // the material falls back to its factors; the file still loads
     };
     int w = 0, h = 0, comp = 0;
+    // A WebP file is a RIFF container of form "WEBP" (its magic, whatever the mimeType says).
+    const bool webp = bytes && size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 &&
+                      std::memcmp(bytes + 8, "WEBP", 4) == 0;
+    if (webp) {
+        if (!WebPGetInfo(bytes, size_t(size), &w, &h)) return failed("is not a readable WebP");
+        if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > limits::kMaxImageTexels)
+            return failed("is " + std::to_string(w) + " x " + std::to_string(h) +
+                          " texels, over drt's limit of " + str(limits::kMaxImageTexels));
+        const uint64_t bytes_needed = uint64_t(w) * uint64_t(h) * 4;
+        if (store.bytes + bytes_needed > limits::kMaxImageBytes)
+            return failed("would take the decoded images over drt's limit of " +
+                          str(limits::kMaxImageBytes >> 20) + " MiB");
+        out.rgba.resize(bytes_needed);
+        if (!WebPDecodeRGBAInto(bytes, size_t(size), out.rgba.data(), out.rgba.size(), w * 4)) {
+            out.rgba.clear();
+            return failed("cannot be decoded (a damaged WebP)");
+        }
+        out.width = uint32_t(w);
+        out.height = uint32_t(h);
+        store.bytes += bytes_needed;
+        return true;
+    }
     if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &comp))
         return failed(std::string("cannot be decoded (") +
                       (stbi_failure_reason() ? stbi_failure_reason() : "unknown format") + ")");
@@ -61,8 +97,10 @@ bool decode_image(tinygltf::Image* image, const int index, std::string*, std::st
 void convert_images(const Model& m, ImageStore& store, Warnings& warnings, Scene& scene) {
     // Only images a texture uses matter; an unused one that failed is not worth a warning.
     std::vector<bool> used(m.images.size(), false);
-    for (const tinygltf::Texture& t : m.textures)
-        if (t.source >= 0 && size_t(t.source) < m.images.size()) used[size_t(t.source)] = true;
+    for (const tinygltf::Texture& t : m.textures) {
+        const int source = texture_source(t);
+        if (source >= 0 && size_t(source) < m.images.size()) used[size_t(source)] = true;
+    }
     scene.images.resize(m.images.size());
     store.decoded.resize(m.images.size());
     for (size_t i = 0; i < m.images.size(); ++i) {
@@ -80,8 +118,10 @@ void convert_images(const Model& m, ImageStore& store, Warnings& warnings, Scene
         const tinygltf::Texture& g = m.textures[i];
         Texture t;
         t.name = label("texture", g.name, i);
-        t.image = g.source >= 0 ? uint32_t(g.source) : NO_INDEX;
-        if (g.source < 0) warnings.add(t.name + " has no core source image (PNG or JPEG); ignored");
+        const int source = texture_source(g);
+        t.image = source >= 0 ? uint32_t(source) : NO_INDEX;
+        if (source < 0)
+            warnings.add(t.name + " has no source image drt reads (PNG, JPEG or WebP); ignored");
         if (g.sampler >= 0) {
             const tinygltf::Sampler& s = m.samplers[size_t(g.sampler)];
             auto wrap = [&](int w, const char* what) {

@@ -10,6 +10,7 @@
 #include "textured_gltf.h"
 
 #include <gtest/gtest.h>
+#include <webp/encode.h>
 
 #include <cmath>
 #include <fstream>
@@ -50,6 +51,53 @@ json textured_quad(const json& image) {
     doc["textures"] = {{{"source", 0}}};
     doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
     return doc;
+}
+
+// A lossless WebP of w x h RGBA texels as a data URI (libwebp's encoder, which keeps every
+// byte of a texel whose alpha is not 0).
+std::string webp_data_uri(int w, int h, const std::vector<uint8_t>& rgba) {
+    uint8_t* out = nullptr;
+    const size_t n = WebPEncodeLosslessRGBA(rgba.data(), w, h, w * 4, &out);
+    std::vector<uint8_t> bytes(out, out + n);
+    WebPFree(out);
+    return "data:image/webp;base64," + drt::test::base64(bytes);
+}
+
+TEST(GltfTextures, AWebPImageOfEXTTextureWebpIsUsedBeforeTheCoreFallback) {
+    // EXT_texture_webp: the texture's WebP (image 1) wins over its core PNG source (image 0,
+    // other texels), the fallback for viewers without WebP.
+    const std::vector<uint8_t> other(16, 99);
+    json doc = textured_quad({{"uri", drt::test::png_data_uri(2, 2, other)}});
+    doc["images"].push_back({{"uri", webp_data_uri(2, 2, kPixels)}, {"mimeType", "image/webp"}});
+    doc["extensionsUsed"] = {"EXT_texture_webp"};
+    doc["textures"][0]["extensions"] = {{"EXT_texture_webp", {{"source", 1}}}};
+    const Scene s = load_doc(doc);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].image, 1u);
+    EXPECT_EQ(s.images[1].width, 2u);
+    EXPECT_EQ(s.images[1].rgba, kPixels);
+    // WebP alone, the extension required: no core source at all.
+    doc["textures"][0].erase("source");
+    doc["extensionsRequired"] = {"EXT_texture_webp"};
+    EXPECT_EQ(load_doc(doc).textures[0].image, 1u);
+    // A damaged WebP is one warning, and the material keeps its factors.
+    std::string uri = doc["images"][1]["uri"];
+    uri.replace(uri.size() - 12, 8, "AAAAAAAA");
+    doc["images"][1]["uri"] = uri;
+    const Scene damaged = load_doc(doc);
+    ASSERT_EQ(damaged.warnings.size(), 1u);
+    EXPECT_NE(damaged.warnings[0].find("WebP"), std::string::npos) << damaged.warnings[0];
+    EXPECT_FALSE(damaged.materials[1].base_color_texture.used());
+    // The extension's source must be an image.
+    doc["textures"][0]["extensions"]["EXT_texture_webp"]["source"] = 5;
+    std::string message;
+    try {
+        load_doc(doc);
+    } catch (const std::exception& e) {
+        message = e.what();
+    }
+    EXPECT_NE(message.find("EXT_texture_webp.source"), std::string::npos) << message;
 }
 
 TEST(GltfTextures, EmbeddedPngDecodesToItsTexels) {
