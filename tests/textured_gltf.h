@@ -4,18 +4,34 @@
 // Nothing is downloaded; each test states its own pixels.
 #pragma once
 
+#include "scene/gltf.h"
+
 #include <nlohmann/json.hpp>
 #include <stb_image_write.h>
 
 #include <cstdint>
 #include <cstring>
 #include <glm/glm.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace drt::test {
 
 using nlohmann::json;
+
+// The texels the texture tests give a 2 x 2 image: red, green / blue, white with alpha 128
+// (row 0 at the top).
+inline const std::vector<uint8_t> kPixels = {255, 0, 0, 255, 0, 255, 0, 255,
+                                             0, 0, 255, 255, 255, 255, 255, 128};
+
+// A document loaded from memory as drt's loader loads a file called `name`.
+inline Scene load_json(const json& doc, const std::string& name = "test.gltf") {
+    const std::string text = doc.dump();
+    return load_gltf_memory(std::span<const unsigned char>(
+                                reinterpret_cast<const unsigned char*>(text.data()), text.size()),
+                            name);
+}
 
 inline std::string base64(const std::vector<uint8_t>& bytes) {
     static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

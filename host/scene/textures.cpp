@@ -48,32 +48,17 @@ bool decode_image(tinygltf::Image* image, const int index, std::string*, std::st
         store.failures[index] = why;
         return true; // the material falls back to its factors; the file still loads
     };
-    int w = 0, h = 0, comp = 0;
     // A WebP file is a RIFF container of form "WEBP" (its magic, whatever the mimeType says).
     const bool webp = bytes && size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 &&
                       std::memcmp(bytes + 8, "WEBP", 4) == 0;
-    if (webp) {
-        if (!WebPGetInfo(bytes, size_t(size), &w, &h)) return failed("is not a readable WebP");
-        if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > limits::kMaxImageTexels)
-            return failed("is " + std::to_string(w) + " x " + std::to_string(h) +
-                          " texels, over drt's limit of " + str(limits::kMaxImageTexels));
-        const uint64_t bytes_needed = uint64_t(w) * uint64_t(h) * 4;
-        if (store.bytes + bytes_needed > limits::kMaxImageBytes)
-            return failed("would take the decoded images over drt's limit of " +
-                          str(limits::kMaxImageBytes >> 20) + " MiB");
-        out.rgba.resize(bytes_needed);
-        if (!WebPDecodeRGBAInto(bytes, size_t(size), out.rgba.data(), out.rgba.size(), w * 4)) {
-            out.rgba.clear();
-            return failed("cannot be decoded (a damaged WebP)");
-        }
-        out.width = uint32_t(w);
-        out.height = uint32_t(h);
-        store.bytes += bytes_needed;
-        return true;
-    }
-    if (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &comp))
-        return failed(std::string("cannot be decoded (") +
-                      (stbi_failure_reason() ? stbi_failure_reason() : "unknown format") + ")");
+    auto stb_failure = [](const char* otherwise) {
+        return std::string("cannot be decoded (") +
+               (stbi_failure_reason() ? stbi_failure_reason() : otherwise) + ")";
+    };
+    int w = 0, h = 0, comp = 0;
+    if (webp && !WebPGetInfo(bytes, size_t(size), &w, &h)) return failed("is not a readable WebP");
+    if (!webp && (!bytes || size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &comp)))
+        return failed(stb_failure("unknown format"));
     if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > limits::kMaxImageTexels)
         return failed("is " + std::to_string(w) + " x " + std::to_string(h) +
                       " texels, over drt's limit of " + str(limits::kMaxImageTexels));
@@ -81,14 +66,20 @@ bool decode_image(tinygltf::Image* image, const int index, std::string*, std::st
     if (store.bytes + bytes_needed > limits::kMaxImageBytes)
         return failed("would take the decoded images over drt's limit of " +
                       str(limits::kMaxImageBytes >> 20) + " MiB");
-    unsigned char* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
-    if (!px)
-        return failed(std::string("cannot be decoded (") +
-                      (stbi_failure_reason() ? stbi_failure_reason() : "unknown") + ")");
+    if (webp) {
+        out.rgba.resize(bytes_needed);
+        if (!WebPDecodeRGBAInto(bytes, size_t(size), out.rgba.data(), out.rgba.size(), w * 4)) {
+            out.rgba.clear();
+            return failed("cannot be decoded (a damaged WebP)");
+        }
+    } else {
+        unsigned char* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
+        if (!px) return failed(stb_failure("unknown"));
+        out.rgba.assign(px, px + bytes_needed);
+        stbi_image_free(px);
+    }
     out.width = uint32_t(w);
     out.height = uint32_t(h);
-    out.rgba.assign(px, px + bytes_needed);
-    stbi_image_free(px);
     store.bytes += bytes_needed;
     (void)image; // tinygltf's own copy stays empty: the pixels live in the store only
     return true;

@@ -12,15 +12,9 @@ namespace {
 using drt::Scene;
 using drt::test::json;
 
-const std::vector<uint8_t> kPixels = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128};
+using drt::test::kPixels;
 
-Scene load_doc(const json& doc) {
-    const std::string text = doc.dump();
-    return drt::load_gltf_memory(
-        std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()),
-                                       text.size()),
-        "quantized.gltf");
-}
+Scene load_doc(const json& doc) { return drt::test::load_json(doc, "quantized.gltf"); }
 
 std::string refusal(const json& doc) {
     try {

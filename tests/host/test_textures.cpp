@@ -22,16 +22,9 @@ using drt::Scene;
 using drt::test::json;
 using drt::test::Quad;
 
-// A 2 x 2 image: red, green / blue, white with alpha 128 (row 0 at the top).
-const std::vector<uint8_t> kPixels = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128};
+using drt::test::kPixels; // 2 x 2: red, green / blue, white with alpha 128 (row 0 at the top)
 
-Scene load_doc(const json& doc) {
-    const std::string text = doc.dump();
-    return drt::load_gltf_memory(
-        std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()),
-                                       text.size()),
-        "textured.gltf");
-}
+Scene load_doc(const json& doc) { return drt::test::load_json(doc, "textured.gltf"); }
 
 Scene load_file(const json& doc, const std::string& name) {
     const std::string path = drt::test::temp_path("textures", name);
