@@ -136,21 +136,19 @@ TEST(Images, FrameSplitDoesNotChangeTheImage) {
     }
 }
 
-// KHR_draco_mesh_compression end to end: the scene of tests/data/gltf/draco rendered from its
-// plain file and from its Draco-compressed one (host/scene/draco.cpp; tests/host/test_draco.cpp
-// checks the triangles). Quantised geometry moves hit points by ~1e-5, which decorrelates some
-// paths from their plain twins: the two images may differ by up to the noise of two seeds,
-// never by more (a bias would add to it), and their means agree.
-TEST(Images, ADracoCompressedSceneRendersAsItsPlainOne) {
-    const std::string dir = std::string(DRT_TEST_DATA) + "/gltf/draco/";
-    const Scene plain = load_gltf(dir + "lit_sphere.gltf");
-    const Scene draco = load_gltf(dir + "lit_sphere_draco.gltf");
+// Compressed and quantised meshes end to end: tests/data/gltf/draco's scene rendered from its
+// plain file and as two encoders wrote it, Draco's transcoder (KHR_draco_mesh_compression,
+// host/scene/draco.cpp; tests/host/test_draco.cpp checks the triangles) and gltfpack
+// (KHR_mesh_quantization: integer attributes dequantised by node scales and the texture's
+// transform; tests/data/gltf/quantized). Quantised geometry moves hit points by ~1e-5, which
+// decorrelates some paths from their plain twins: an image may differ from the plain one by up
+// to the noise of two seeds, never by more (a bias would add to it), and the means agree.
+TEST(Images, CompressedAndQuantisedScenesRenderAsTheirPlainOne) {
+    const std::string data = std::string(DRT_TEST_DATA) + "/gltf/";
     RenderSettings rs;
     rs.width = rs.height = 64;
     rs.spp = 64;
-    const Image a = render(plain, rs), b = render(draco, rs);
-    rs.seed = 1;
-    const Image c = render(plain, rs);
+    const Image plain = render(load_gltf(data + "draco/lit_sphere.gltf"), rs);
     auto rel_mse = [](const Image& x, const Image& ref) {
         double e = 0, sx = 0, sr = 0;
         for (size_t i = 0; i < x.rgba.size(); i += 4)
@@ -159,14 +157,22 @@ TEST(Images, ADracoCompressedSceneRendersAsItsPlainOne) {
                 e += d * d / (double(ref.rgba[i + k]) * ref.rgba[i + k] + 0.01);
                 sx += x.rgba[i + k], sr += ref.rgba[i + k];
             }
-        return std::make_pair(e / (x.rgba.size() / 4 * 3), sx / sr);
+        return std::make_pair(e / double(x.rgba.size() / 4 * 3), sx / sr);
     };
-    const auto [draco_error, draco_ratio] = rel_mse(b, a);
-    const auto [seed_error, seed_ratio] = rel_mse(c, a);
+    RenderSettings other = rs;
+    other.seed = 1;
+    const auto [seed_error, seed_ratio] =
+        rel_mse(render(load_gltf(data + "draco/lit_sphere.gltf"), other), plain);
     EXPECT_GT(seed_error, 0.0);
-    EXPECT_LT(draco_error, 1.3 * seed_error) << draco_error << " against " << seed_error;
-    EXPECT_NEAR(draco_ratio, 1.0, 0.01);
     EXPECT_NEAR(seed_ratio, 1.0, 0.01);
+    for (const char* file : {"draco/lit_sphere_draco.gltf", "quantized/lit_sphere_gltfpack.gltf"}) {
+        SCOPED_TRACE(file);
+        const Scene packed = load_gltf(data + file);
+        EXPECT_TRUE(packed.warnings.empty()) << packed.warnings[0];
+        const auto [error, ratio] = rel_mse(render(packed, rs), plain);
+        EXPECT_LT(error, 1.3 * seed_error) << error << " against " << seed_error;
+        EXPECT_NEAR(ratio, 1.0, 0.01);
+    }
 }
 
 } // namespace
