@@ -129,7 +129,7 @@ json parse_json(const std::string& text) {
 // (gltf_schema.cpp), which may rewrite it. External files are read as `access` allows.
 Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
                   std::set<int>& unknown_type_accessors, DracoIndices& draco_indices,
-                  ImageStore& images, Warnings& warnings) {
+                  MeshoptPlaceholders& meshopt, ImageStore& images, Warnings& warnings) {
     const bool glb = is_glb(bytes);
     GlbJson chunk{0, bytes.size()};
     if (glb) chunk = glb_json_chunk(bytes);
@@ -144,6 +144,7 @@ Model parse_model(std::vector<unsigned char> bytes, FileAccess& access,
         SchemaReport report = check_schema(doc);
         unknown_type_accessors = std::move(report.unknown_type_accessors);
         draco_indices = std::move(report.draco_indices);
+        meshopt = std::move(report.meshopt_placeholders);
         if (report.changed) {
             text = doc.dump();
             if (glb) bytes = rebuild_glb(bytes, chunk, text);
@@ -245,9 +246,11 @@ Scene load(std::vector<unsigned char> bytes, gltf::FileAccess access, const Load
     gltf::Warnings warnings;
     std::set<int> unknown_type_accessors;
     gltf::DracoIndices draco_indices;
+    gltf::MeshoptPlaceholders meshopt;
     gltf::ImageStore images;
     gltf::Model model = gltf::parse_model(std::move(bytes), access, unknown_type_accessors,
-                                          draco_indices, images, warnings);
+                                          draco_indices, meshopt, images, warnings);
+    gltf::decode_meshopt(model, meshopt);
     gltf::decode_draco(model, draco_indices);
     Scene scene = gltf::build_scene(model, unknown_type_accessors, images, options, warnings);
     scene.warnings = std::move(warnings.list);

@@ -122,6 +122,15 @@ using DracoIndices = std::map<std::pair<size_t, size_t>, int>;
 // primitive); before the accessors are validated.
 void decode_draco(Model& m, const DracoIndices& indices);
 
+// ---- meshopt.cpp: EXT_meshopt_compression ----------------------------------------------------
+
+// The placeholder buffers of compressed views, by index: their real byteLength (the schema
+// check gave tinygltf one byte instead; SchemaReport::meshopt_placeholders).
+using MeshoptPlaceholders = std::map<size_t, uint64_t>;
+// Decodes every compressed bufferView into its place (the placeholders made their real size
+// first); before the buffers and accessors are validated.
+void decode_meshopt(Model& m, const MeshoptPlaceholders& placeholders);
+
 // ---- extras.cpp: extras.drt and extension objects ---------------------------------------------
 
 // extras.drt (or an extension object): nullptr when absent, Error when not an object.

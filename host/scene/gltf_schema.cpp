@@ -21,7 +21,7 @@ namespace drt::gltf {
 const std::set<std::string> kImplementedExtensions = {
     "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
     "KHR_materials_ior", "KHR_texture_transform", "KHR_mesh_quantization",
-    "KHR_draco_mesh_compression", "EXT_texture_webp"};
+    "KHR_draco_mesh_compression", "EXT_texture_webp", "EXT_meshopt_compression"};
 
 int64_t integer_of(const json& v) {
     if (v.is_number_unsigned()) {
@@ -264,6 +264,7 @@ void Schema::run() {
 
     buffers();
     buffer_views();
+    meshopt();
     accessors();
     animations();
     cameras();

@@ -36,6 +36,10 @@ struct SchemaReport {
     // the primitive for tinygltf, which wants every index accessor backed by a bufferView (a
     // Draco one has none until decode_draco gives it one); decode_draco puts them back.
     std::map<std::pair<size_t, size_t>, int> draco_indices;
+    // EXT_meshopt_compression's placeholder buffers (no data, only a byteLength), by index:
+    // given one byte of data for tinygltf, which wants every buffer of a .gltf to have a URI;
+    // decode_meshopt makes them their real length and fills them.
+    std::map<size_t, uint64_t> meshopt_placeholders;
 };
 
 // Checks the document and rewrites what must be rewritten for tinygltf (see SchemaReport).
@@ -112,6 +116,7 @@ class Schema {
     void images_samplers_textures();
     void materials();
     void meshes();
+    void meshopt();
     void draco(json& primitive, const json& attributes, const std::string& place, size_t mesh,
                size_t primitive_index);
     void nodes();

@@ -75,6 +75,63 @@ void Schema::buffer_views() {
     }
 }
 
+// EXT_meshopt_compression on bufferViews: each compressed view's source range and layout, with
+// the rules the extension says must hold; then its placeholder buffers (see SchemaReport).
+void Schema::meshopt() {
+    const char* kExt = "EXT_meshopt_compression";
+    const size_t nb = count("buffers");
+    for (auto& [v, p] : objects(doc_, "bufferViews", "", false)) {
+        json* ext = member(*v, "extensions");
+        json* c = ext ? member(*ext, kExt) : nullptr;
+        if (!c) continue;
+        const std::string q = at(at(p, "extensions"), kExt);
+        if (!c->is_object()) fail(q + ": " + describe(*c) + " is not an object");
+        const size_t b = *index(*c, "buffer", q, "buffers", nb, true);
+        const int64_t offset = integer(*c, "byteOffset", q, false, 0, INT64_MAX).value_or(0);
+        const int64_t length = *integer(*c, "byteLength", q, true, 1, INT64_MAX);
+        const int64_t stride = *integer(*c, "byteStride", q, true, 1, 256);
+        const int64_t n = *integer(*c, "count", q, true, 1, INT64_MAX);
+        const std::string mode = *string(*c, "mode", q, true);
+        const std::string filter = string(*c, "filter", q, false).value_or("NONE");
+        const uint64_t size = unsigned_member(doc_["buffers"][b], "byteLength");
+        if (uint64_t(offset) > size || uint64_t(length) > size - uint64_t(offset))
+            fail(q + ": bytes " + str(uint64_t(offset)) + " + " + str(uint64_t(length)) +
+                 " run past the end of buffers[" + str(b) + "] (" + str(size) + " bytes)");
+        if (member(*v, "byteStride") && integer_of((*v)["byteStride"]) != stride)
+            fail(q + ".byteStride: " + std::to_string(stride) + " is not the view's byteStride");
+        if (uint64_t(n) > UINT64_MAX / uint64_t(stride) ||
+            unsigned_member(*v, "byteLength") != uint64_t(n) * uint64_t(stride))
+            fail(q + ": count x byteStride is not the view's byteLength");
+        const bool indices = mode == "TRIANGLES" || mode == "INDICES";
+        if (mode != "ATTRIBUTES" && !indices)
+            fail(q + ".mode: \"" + mode + "\" is not ATTRIBUTES, TRIANGLES or INDICES");
+        if (mode == "ATTRIBUTES" && stride % 4 != 0)
+            fail(q + ".byteStride: " + std::to_string(stride) + " is not a multiple of 4");
+        if (mode == "TRIANGLES" && n % 3 != 0) fail(q + ".count: not whole triangles");
+        if (indices && stride != 2 && stride != 4)
+            fail(q + ".byteStride: indices are 2 or 4 bytes, not " + std::to_string(stride));
+        if (filter != "NONE" && (indices || (filter == "OCTAHEDRAL" && stride != 4 && stride != 8) ||
+                                 (filter == "QUATERNION" && stride != 8) ||
+                                 (filter == "EXPONENTIAL" && stride % 4 != 0) ||
+                                 (filter != "OCTAHEDRAL" && filter != "QUATERNION" &&
+                                  filter != "EXPONENTIAL")))
+            fail(q + ".filter: \"" + filter + "\" does not apply to mode " + mode +
+                 " with byteStride " + std::to_string(stride));
+    }
+    size_t b = 0;
+    for (auto& [buffer, p] : objects(doc_, "buffers", "", false)) {
+        json* ext = member(*buffer, "extensions");
+        json* c = ext ? member(*ext, kExt) : nullptr;
+        if (c && !member(*buffer, "uri")) {
+            report_.meshopt_placeholders[b] = unsigned_member(*buffer, "byteLength");
+            (*buffer)["uri"] = "data:application/octet-stream;base64,AA==";
+            (*buffer)["byteLength"] = 1;
+            report_.changed = true;
+        }
+        ++b;
+    }
+}
+
 void Schema::accessors() {
     const json* views = member(doc_, "bufferViews"); // an array of objects, buffer_views()
     const size_t nv = count("bufferViews");

@@ -300,7 +300,7 @@ TEST(GltfFiles, UnreadableFilesAreOneLineErrors) {
 TEST(GltfFiles, BadGeometryIsRefused) {
     EXPECT_ERROR_HAS("drt/nan_position.gltf", "POSITION contains NaN");
     EXPECT_ERROR_HAS("drt/index_out_of_range.gltf", "index 5 is out of range");
-    EXPECT_ERROR_HAS("drt/unknown_required_extension.gltf", "EXT_meshopt_compression");
+    EXPECT_ERROR_HAS("drt/unknown_required_extension.gltf", "KHR_texture_basisu");
     EXPECT_ERROR_HAS("drt/overflowing_transform.gltf", "node 'far'");
     EXPECT_ERROR_HAS("drt/animated_matrix_node.gltf", "node 'animated_matrix'");
 }

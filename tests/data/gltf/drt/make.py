@@ -307,8 +307,8 @@ def broken_geometry():
         f.write(text + "\n")
 
     b = Builder()
-    b.doc["extensionsUsed"] = ["EXT_meshopt_compression"]
-    b.doc["extensionsRequired"] = ["EXT_meshopt_compression"]
+    b.doc["extensionsUsed"] = ["KHR_texture_basisu"]
+    b.doc["extensionsRequired"] = ["KHR_texture_basisu"]
     b.scene([])
     write("unknown_required_extension.gltf", b.finish())
 
