@@ -655,6 +655,20 @@ def glass_tinted():
     return s
 
 
+def glass_sheet():
+    s = Scene("glass_sheet", "two open glass sheets (one quad each, ior 1.5) under a uniform "
+              "background: the left seen from its front (outside), the right from its back "
+              "(inside the glass), so refraction's (eta_i / eta_t)^2 radiance scaling shows "
+              "(0.47 and 2.2 of the background at normal incidence)", bounces=(8,))
+    s.background = (1.0, 1.0, 1.0)
+    glass = s.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5)
+    s.quad([-1.6, 0.1, 0.0], [1.4, 0, 0], [0, 1.4, 0], glass)  # front (+Z) to the camera
+    s.quad([0.2, 0.1, 0.0], [0, 1.4, 0], [1.4, 0, 0], glass)   # back (-Z front) to it
+    s.quad([-3, -0.5, -1.0], [6, 0, 0], [0, 3, 0], s.material("wall", (0.5, 0.3, 0.2)))
+    s.set_camera([0, 0.8, 4.0], [0, 0.8, 0], yfov=0.7)
+    return s
+
+
 def uv_sphere(centre, radius, rings=8, segments=16):
     """A coarse UV sphere: positions, counter-clockwise (outward) indices, smooth normals."""
     pos, nrm, idx = [], [], []
@@ -753,7 +767,7 @@ ALL = [orientation, area_light, cornell, mirror, glass, thin_lens, orthographic,
        point_light, directional_light, spot_inner, spot_penumbra, background, environment_map, bitmap_texture,
        emissive_sphere,
        emitter_sides, aspect,
-       metal_mix, glass_tinted, smooth_normals, combined]
+       metal_mix, glass_tinted, glass_sheet, smooth_normals, combined]
 
 
 def _mix_probe(name, what, base, transmission, bounces=(1,)):
