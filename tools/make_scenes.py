@@ -72,6 +72,19 @@ def effect_scenes(root):
              focus=4.5)
     g.write(os.path.join(root, "depth_of_field.gltf"))
 
+    # Orthographic: the same row of spheres seen along parallel rays, every ball the same size
+    # at every depth; and through a telecentric lens (the orthographic camera's thin lens),
+    # focused on the middle ball (5.42 along the view axis), the nearer and farther ones blurred
+    # but not shrunk.
+    for name, lens in (("orthographic", {}), ("telecentric", {"aperture": 0.12, "focus": 5.42})):
+        g = Gltf()
+        stage(g)
+        for i, c in enumerate(colours):
+            m = g.material("ball %d" % i, c)
+            g.sphere("ball %d" % i, [-0.7 + 0.35 * i, 0.3, 1.6 - 0.9 * i], 0.3, m)
+        g.camera("camera", [0, 2.5, 4.75], [0, 0.0, -1.0], aspect=1.0, ymag=1.2, **lens)
+        g.write(os.path.join(root, name + ".gltf"))
+
     # Fuzzy reflection: three metal spheres of roughness 0, 0.15 and 0.4.
     g = Gltf()
     stage(g)
