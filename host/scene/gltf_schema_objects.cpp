@@ -110,11 +110,15 @@ void Schema::meshopt() {
         if (mode == "TRIANGLES" && n % 3 != 0) fail(q + ".count: not whole triangles");
         if (indices && stride != 2 && stride != 4)
             fail(q + ".byteStride: indices are 2 or 4 bytes, not " + std::to_string(stride));
-        if (filter != "NONE" && (indices || (filter == "OCTAHEDRAL" && stride != 4 && stride != 8) ||
-                                 (filter == "QUATERNION" && stride != 8) ||
-                                 (filter == "EXPONENTIAL" && stride % 4 != 0) ||
-                                 (filter != "OCTAHEDRAL" && filter != "QUATERNION" &&
-                                  filter != "EXPONENTIAL")))
+        if (filter != "NONE" && filter != "OCTAHEDRAL" && filter != "QUATERNION" &&
+            filter != "EXPONENTIAL")
+            fail(q + ".filter: \"" + filter + "\" is not NONE, OCTAHEDRAL, QUATERNION or " +
+                 "EXPONENTIAL");
+        const bool fits = filter == "NONE" ||
+                          (!indices && ((filter == "OCTAHEDRAL" && (stride == 4 || stride == 8)) ||
+                                        (filter == "QUATERNION" && stride == 8) ||
+                                        (filter == "EXPONENTIAL" && stride % 4 == 0)));
+        if (!fits)
             fail(q + ".filter: \"" + filter + "\" does not apply to mode " + mode +
                  " with byteStride " + std::to_string(stride));
     }

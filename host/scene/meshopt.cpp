@@ -268,10 +268,11 @@ void decode_meshopt(Model& m, const MeshoptPlaceholders& placeholders) {
         auto ext = view.extensions.find(kMeshopt);
         if (ext == view.extensions.end()) continue;
         const std::string where = "bufferViews[" + str(i) + "]";
-        // The schema check has made these numbers and strings what the extension says.
+        // The schema check has made these numbers and strings what the extension says (and
+        // written integers beyond 32 bits as reals, which tinygltf keeps whole).
         const Value& c = ext->second;
         auto number = [&](const char* key) {
-            return c.Has(key) ? uint64_t(c.Get(key).GetNumberAsInt()) : uint64_t(0);
+            return c.Has(key) ? uint64_t(c.Get(key).GetNumberAsDouble()) : uint64_t(0);
         };
         const size_t source = size_t(number("buffer"));
         const uint64_t offset = number("byteOffset"), length = number("byteLength");

@@ -110,6 +110,7 @@ TEST(GltfMeshopt, BrokenStreamsAndLayoutsAreOneError) {
     EXPECT_NE(edited("mode", "STRIPS").find("is not ATTRIBUTES, TRIANGLES or INDICES"),
               std::string::npos);
     EXPECT_NE(edited("filter", "OCTAHEDRAL").find("does not apply"), std::string::npos);
+    EXPECT_NE(edited("filter", "SPHERICAL").find("is not NONE, OCTAHEDRAL"), std::string::npos);
     EXPECT_NE(edited("count", 5).find("count x byteStride is not the view's byteLength"),
               std::string::npos);
     EXPECT_NE(edited("buffer", 7).find("buffer"), std::string::npos);
