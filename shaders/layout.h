@@ -19,6 +19,7 @@ namespace drt::gpu {
 using uint = uint32_t;
 using vec3 = glm::vec3;
 using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
 #define DRT_CONST inline constexpr
 #define DRT_FUNCTION inline constexpr
 #else
@@ -122,6 +123,9 @@ DRT_CONST uint SPEC_GUIDE_TARGETS = 7; // spheres that diffuse bounces are guide
 DRT_CONST uint SPEC_RENDER_COUNT = 8;  // the constants both render kernels take
 DRT_CONST uint MOTION_POSES_MAX = 4;   // more tracks than this: searched per access
 DRT_CONST uint GUIDE_TARGETS_MAX = 4;  // SceneGlobals::guide_spheres holds this many
+// The largest epoch (log2 of STRATA) whose `sobol` points take SceneGlobals::sobol_epoch_columns:
+// MAX_SPP (host/app/options.h) is 2^20.
+DRT_CONST uint SOBOL_EPOCH_LOG2_MAX = 20;
 DRT_CONST uint SPEC_ADAPTIVE_KERNEL = SPEC_RENDER_COUNT; // adaptive.comp: its ADAPTIVE_* mode
 
 // Pixel samplers (--sampler), the value of the SAMPLER specialization constant.
@@ -367,6 +371,10 @@ struct SceneGlobals {
     // the first SPEC_GUIDE_TARGETS of them. Read by every lane alike: a uniform load, where the
     // Sphere[] table would be a gather.
     vec4 guide_spheres[GUIDE_TARGETS_MAX];
+    // The `sobol` sampler's generator columns for the epoch number's bits, y's columns m to 31
+    // for an epoch of 2^m samples (host/render/sobol_epochs.h; sampling.glsl, sobol_2d): column
+    // m + k is sobol_epoch_columns[k / 4][k % 4]. Zero for any other spp.
+    uvec4 sobol_epoch_columns[8];
 };
 
 // Push constants of a dispatch: which tile and which sample indices it adds, and where its
@@ -545,7 +553,7 @@ DRT_AT(SceneGlobals, camera_position, 0); DRT_AT(SceneGlobals, background, 64);
 DRT_AT(SceneGlobals, view_half_height, 80); DRT_AT(SceneGlobals, width, 104);
 DRT_AT(SceneGlobals, seed, 132); DRT_AT(SceneGlobals, loop_probe, 140);
 DRT_AT(SceneGlobals, env_width, 144); DRT_AT(SceneGlobals, env_cos, 152);
-DRT_AT(SceneGlobals, guide_spheres, 176);
+DRT_AT(SceneGlobals, guide_spheres, 176); DRT_AT(SceneGlobals, sobol_epoch_columns, 240);
 DRT_AT(DispatchParams, sample_start, 8); DRT_AT(DispatchParams, keep_cut, 16);
 DRT_AT(DispatchParams, count_base, 20); DRT_AT(DispatchParams, film_width, 32);
 DRT_AT(AdaptiveParams, threshold, 48); DRT_AT(AdaptiveParams, capacity, 56);

@@ -180,15 +180,57 @@ uint laine_karras_permutation(uint x, uint seed) {
 // on tools/race's dof and checker scenes (8 seeds each), where the pixel's samples are
 // otherwise as good as jittered's (tests/shaders/test_sampling.cpp,
 // SobolTiesNoSamplesAcrossDimensionPairs).
+//
+// An epoch of 2^m samples (STRATA a power of two) is a (0,m,2)-net laid out as Kensler's
+// correlated multi-jitter: the index i = hi 2^a + lo (a = m / 2, b = m - a) gives x's 2^a
+// columns from lo and its sub-column from hi (van der Corput: x's digits are i's bits), and y's
+// 2^b rows from Sobol' dimension 1 of hi, its sub-row from that of lo. So every cell of a row
+// takes the same sub-column and every cell of a column the same sub-row, which on an edge
+// within the pair (a silhouette in the pixel, a shadow's edge across a light) is worth 12-19 %
+// of squared error over the same net with its sub-cells drawn apart, as Owen's scramble of
+// Sobol's own net draws them, and 7-19 % over Kensler's jittered points at 16 to 1024 samples
+// (tools/edge_samplers.py). The epoch number's bits add y's columns that make every 2^k
+// samples for k >= m a (0,k,2)-net, so epochs accumulate as Sobol's do (tools/sobol_epochs.py
+// finds them; the host passes the render's in SceneGlobals, read from the uniform buffer by
+// every lane alike, and only past the first epoch). Each block of digits has its own nested scramble (Burley's hash,
+// independent per pixel and pair): the cell digits, the sub-cell digits apart from the cell's
+// (so the correlation survives), and the rest on every digit above; each keeps the nets, and
+// each point is uniform.
+uint sobol_block_scramble(uint digits, uint top, uint m, uvec3 seeds) {
+    uint top_mask = (1u << top) - 1u;
+    uint epoch_mask = (1u << m) - 1u;
+    return (laine_karras_permutation(digits, seeds.x) & top_mask)
+         | ((laine_karras_permutation(digits >> top, seeds.y) << top) & (epoch_mask & ~top_mask))
+         | (laine_karras_permutation(digits, seeds.z) & ~epoch_mask);
+}
+
 vec2 sobol_2d(Sampler s) {
     uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
     uint epoch = s.index / STRATA;
-    uint shuffled = epoch * STRATA + permute(s.index % STRATA, STRATA, key);
-    // The points' digits in the index's order, scrambled, then reversed into fractions.
-    // Dimension 0 is the van der Corput sequence, whose digits are the index's own.
-    uvec2 digits = uvec2(shuffled, sobol_dim1_digits(shuffled));
-    digits.x = laine_karras_permutation(digits.x, hash4(key, 1u, 0u, 0u));
-    digits.y = laine_karras_permutation(digits.y, hash4(key, 2u, 0u, 0u));
+    uint within = permute(s.index % STRATA, STRATA, key);
+    uvec2 digits;
+    if ((STRATA & (STRATA - 1u)) == 0u && STRATA <= (1u << SOBOL_EPOCH_LOG2_MAX)) {
+        uint m = uint(findMSB(STRATA));
+        uint a = m / 2u;
+        uint b = m - a;
+        uint lo = within & ((1u << a) - 1u);
+        uint hi = within >> a;
+        // The points' digits in the index's order, most significant first (bit 0).
+        digits = uvec2(within | (epoch << m), sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << b));
+        for (uint k = 0u; epoch != 0u; ++k, epoch >>= 1u)
+            if ((epoch & 1u) != 0u) digits.y ^= globals_ubo.sobol_epoch_columns[k >> 2u][k & 3u];
+        uvec4 sx = pcg4d(uvec4(key, 1u, 0u, 0u));
+        uvec4 sy = pcg4d(uvec4(key, 2u, 0u, 0u));
+        digits.x = sobol_block_scramble(digits.x, a, m, sx.xyz);
+        digits.y = sobol_block_scramble(digits.y, b, m, sy.xyz);
+    } else {
+        // Any other epoch: Sobol's own sequence, Owen-scrambled as a whole (Burley 2020).
+        // Dimension 0 is the van der Corput sequence, whose digits are the index's own.
+        uint shuffled = epoch * STRATA + within;
+        digits = uvec2(shuffled, sobol_dim1_digits(shuffled));
+        digits.x = laine_karras_permutation(digits.x, hash4(key, 1u, 0u, 0u));
+        digits.y = laine_karras_permutation(digits.y, hash4(key, 2u, 0u, 0u));
+    }
     return uint_to_unit(bitfieldReverse(digits));
 }
 

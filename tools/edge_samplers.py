@@ -7,22 +7,27 @@ drt's stratified patterns, built as shaders/sampling.glsl builds them:
   mj        multi-jittered (Chiu, Shirley & Wang 1994): CMJ's cells and sub-cells, but each
             row and each column shuffled on its own, for comparison;
   cmj       correlated multi-jittered (Kensler 2013), drt's `jittered`;
-  sobol     the (0,2)-net of Sobol' dimensions 0 and 1 under drt's hashed Owen scramble
-            (Burley 2020's Laine-Karras hash), drt's `sobol`;
-  owen      the same net under a fully random nested uniform scramble (Owen 1995);
-  xor       the same net under a random digital shift only (one XOR a dimension).
+  sobol     drt's `sobol` for a power-of-two epoch (sampling.glsl, sobol_2d): a (0,2)-net whose
+            cells and sub-cells are two Sobol' nets of half the digits, in CMJ's correlated
+            arrangement, each block of digits under its own hashed nested scramble;
+  net       the (0,2)-net of Sobol' dimensions 0 and 1 under the hashed Owen scramble (Burley
+            2020's Laine-Karras hash): drt's `sobol` before, and still for other epochs;
+  owen      that net under a fully random nested uniform scramble (Owen 1995);
+  xor       that net under a random digital shift only (one XOR a dimension).
 
 mj against cmj shows where CMJ's lead comes from: the same strata, but in CMJ every cell of a
 column takes the same sub-row and every cell of a row the same sub-column, so its points sit
 almost on a jittered lattice; shuffled independently they lose that, and more than the net
-gives up. The digital shift keeps the net's own regular structure and comes closest to CMJ.
+gives up. Owen's scramble draws the net's sub-cells apart in the same way (net, owen). drt's
+sobol keeps CMJ's correlation inside a net, and with the net's finer strata it is the best of
+them all (7-19 % below cmj at 16 to 1024 points, 100,000 trials).
 
 An edge in one 2D pair is where a pixel's error comes from at a silhouette (the pixel pair) and
 at a shadow's edge (the light pair), so this is the comparison behind README "Which sampler
 when". Each trial draws a fresh randomisation of every pattern and one random line; the exact
 area comes from clipping the square by the line.
 
-    tools/edge_samplers.py [--points 64,128,256,512] [--trials 40000] [--seed 1]
+    tools/edge_samplers.py [--points 16,64,128,256,512,1024] [--trials 40000] [--seed 1]
 """
 import argparse
 
@@ -76,6 +81,33 @@ def owen_random(digits, seed):
                       + np.uint64(d + 1) * np.uint64(0x94D049BB133111EB))
             out ^= (h & np.uint64(1)) << np.uint64(d)
     return out
+
+
+def block_scramble(digits, top, m, seeds):
+    """sampling.glsl's sobol_block_scramble: the cell digits, the sub-cell digits on their own
+    and the rest, each under its own nested scramble."""
+    top_mask = np.uint64((1 << top) - 1)
+    epoch_mask = np.uint64((1 << m) - 1)
+    return ((laine_karras(digits, seeds[0]) & top_mask)
+            | ((laine_karras(digits >> np.uint64(top), seeds[1]) << np.uint64(top))
+               & (epoch_mask & ~top_mask) & M32)
+            | (laine_karras(digits, seeds[2]) & ~epoch_mask & M32))
+
+
+def drt_sobol(n, trials, rng):
+    m = n.bit_length() - 1
+    assert n == 1 << m, "drt's sobol epoch is a power of two"
+    a, b = m // 2, m - m // 2
+    i = np.arange(n, dtype=np.uint64)[None, :].repeat(trials, 0)
+    lo, hi = i & np.uint64((1 << a) - 1), i >> np.uint64(a)
+    digits = (i, sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << np.uint64(b)))
+    pts = []
+    for d, top in zip(digits, (a, b)):
+        seeds = [rng.integers(0, 2 ** 32, (trials, 1), dtype=np.uint64) for _ in range(3)]
+        d = block_scramble(d, top, m, seeds)
+        pts.append((reverse_bits(d) >> np.uint64(8)).astype(np.float64) / 2 ** 24
+                   + rng.random(d.shape) / 2 ** 24)
+    return np.stack(pts, -1)
 
 
 def grid(n):
@@ -157,7 +189,7 @@ def clipped_area(normal, offset):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--points", default="64,128,256,512")
+    ap.add_argument("--points", default="16,64,128,256,512,1024")
     ap.add_argument("--trials", type=int, default=40000)
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
@@ -173,18 +205,19 @@ def main():
         return float(np.mean((inside.mean(1) - exact) ** 2))
 
     print("mean squared error of the area under a random edge, %d trials" % a.trials)
-    names = ["jittered", "mj", "cmj", "sobol", "owen", "xor"]
-    print(("%6s" + " %11s" * len(names) + "   cmj/sobol cmj/owen cmj/mj cmj/xor")
+    names = ["jittered", "mj", "cmj", "sobol", "net", "owen", "xor"]
+    print(("%6s" + " %11s" * len(names) + "   sobol/cmj net/cmj owen/cmj mj/cmj xor/cmj")
           % tuple(["points"] + names))
     for n in [int(x) for x in a.points.split(",")]:
         e = {"jittered": error(jittered(n, a.trials, rng)), "mj": error(mj(n, a.trials, rng)),
              "cmj": error(cmj(n, a.trials, rng)),
-             "sobol": error(net(n, a.trials, laine_karras, rng)),
+             "sobol": error(drt_sobol(n, a.trials, rng)),
+             "net": error(net(n, a.trials, laine_karras, rng)),
              "owen": error(net(n, a.trials, owen_random, rng)),
              "xor": error(net(n, a.trials, digital_shift, rng))}
-        print(("%6d" + " %11.4g" * len(names) + "   %9.3f %8.3f %6.3f %7.3f") % tuple(
-            [n] + [e[k] for k in names] +
-            [e["cmj"] / e["sobol"], e["cmj"] / e["owen"], e["cmj"] / e["mj"], e["cmj"] / e["xor"]]))
+        print(("%6d" + " %11.4g" * len(names) + "   %9.3f %7.3f %8.3f %6.3f %7.3f") % tuple(
+            [n] + [e[k] for k in names] + [e[k] / e["cmj"] for k in ("sobol", "net", "owen", "mj",
+                                                                     "xor")]))
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@
 #include "render/camera.h"
 #include "render/features.h"
 #include "render/film.h"
+#include "render/sampler.h"
 #include "render_spv.h"
 
 #include <algorithm>
@@ -40,6 +41,7 @@ gpu::SceneGlobals make_globals(const Scene& scene, const FlatScene& flat,
     g.env_cos = std::cos(scene.environment.rotation);
     g.env_sin = std::sin(scene.environment.rotation);
     g.texel_split = flat.texel_split;
+    pack_sobol_epochs(settings.spp, g);
     for (size_t i = 0; i < flat.guide_spheres.size() && i < gpu::GUIDE_TARGETS_MAX; ++i) {
         const gpu::Sphere& s = flat.spheres[flat.guide_spheres[i]];
         g.guide_spheres[i] = glm::vec4(s.center, s.radius);

@@ -1,7 +1,8 @@
 // Shader unit tests of shaders/rng.glsl and shaders/sampling.glsl: uniformity (chi-square),
 // independence between dimensions, jittered stratification (exactly one sample per stratum,
-// also over several epochs and in every dimension), the regular grid, and the (0,2)-net
-// property of the Owen-scrambled Sobol points.
+// also over several epochs and in every dimension), the regular grid, and the Sobol points:
+// (0,2)-nets in every epoch and over epochs, correlated like Kensler's within an epoch, and
+// better than jittered on an edge.
 #include "harness.h"
 #include "render/sampler.h"
 #include "test_layout.h"
@@ -27,6 +28,7 @@ std::vector<glm::vec2> sample(uint32_t sampler, uint32_t spp, const std::vector<
     std::vector<uint32_t> spec(gpu::SPEC_RENDER_COUNT);
     spec[gpu::SPEC_SAMPLER] = sampler;
     strata_grid(spp, spec[gpu::SPEC_STRATA_X], spec[gpu::SPEC_STRATA_Y]);
+    pack_sobol_epochs(spp, g);
     FlatScene empty = flatten(Scene{});
     auto res = run_cases<gpu::SampleResult>(DRT_SPIRV(sampling_spv), cases, cases.size(), &empty, g,
                                             spec);
@@ -145,32 +147,141 @@ TEST(ShaderSampling, RegularIsTheCentredGrid) {
     EXPECT_EQ(got, want);
 }
 
-TEST(ShaderSampling, SobolPrefixesAreZeroTwoNets) {
-    // A (0,2)-net in base 2 (Niederreiter): for every k-bit split a + b = k, each of the 2^k
-    // elementary intervals [i/2^a, (i+1)/2^a) x [j/2^b, (j+1)/2^b) holds exactly one of the
-    // first 2^k points. Owen scrambling (Burley 2020) preserves this, and so does the index
-    // permutation within an epoch of 2^k samples (strata n), which keeps the epoch's indices;
-    // and so each later epoch of 2^k (pixel 17 takes the second).
-    for (uint32_t k : {4u, 6u, 8u}) {
-        uint32_t n = 1u << k;
-        for (uint32_t pixel : {0u, 17u}) {
-            for (uint32_t dim : {0u, 3u}) {
-                uint32_t first = pixel == 0u ? 0u : n;
-                std::vector<gpu::SampleCase> cases;
-                for (uint32_t s = 0; s < n; ++s) cases.push_back({pixel, first + s, dim, 1});
-                auto v = sample(gpu::SAMPLER_SOBOL, n, cases);
-                for (uint32_t a = 0; a <= k; ++a) {
-                    std::vector<int> count(n);
-                    for (auto& p : v) {
-                        uint32_t i = uint32_t(p.x * float(1u << a));
-                        uint32_t j = uint32_t(p.y * float(1u << (k - a)));
-                        count[i * (1u << (k - a)) + j]++;
-                    }
-                    for (int c : count) ASSERT_EQ(c, 1) << "k " << k << " a " << a;
-                }
-            }
+// Whether 2^k points are a (0,k,2)-net in base 2 (Niederreiter): for every split a + b = k, each
+// of the 2^k elementary intervals [i/2^a, (i+1)/2^a) x [j/2^b, (j+1)/2^b) holds exactly one.
+bool is_zero_two_net(const std::vector<glm::vec2>& v, uint32_t k) {
+    const uint32_t n = 1u << k;
+    if (v.size() != n) return false;
+    for (uint32_t a = 0; a <= k; ++a) {
+        std::vector<int> count(n);
+        for (auto& p : v) {
+            uint32_t i = uint32_t(p.x * float(1u << a));
+            uint32_t j = uint32_t(p.y * float(1u << (k - a)));
+            if (++count[i * (1u << (k - a)) + j] > 1) return false;
         }
     }
+    return true;
+}
+
+// Samples [first, first + count) of one pixel in dimension pair dim.
+std::vector<glm::vec2> sobol_points(uint32_t spp, uint32_t pixel, uint32_t dim, uint32_t first,
+                                    uint32_t count) {
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t s = 0; s < count; ++s) cases.push_back({pixel, first + s, dim, 1});
+    return sample(gpu::SAMPLER_SOBOL, spp, cases);
+}
+
+TEST(ShaderSampling, SobolEpochsAreZeroTwoNets) {
+    // Every epoch of 2^k samples is a (0,k,2)-net: the first (pixel 0) and the second (pixel 17),
+    // in the pixel pair and a later one. The index permutation within an epoch keeps its set of
+    // indices, and each block of digits' nested scramble keeps the elementary intervals.
+    for (uint32_t k : {4u, 6u, 7u, 8u})
+        for (uint32_t pixel : {0u, 17u})
+            for (uint32_t dim : {0u, 3u}) {
+                uint32_t n = 1u << k;
+                EXPECT_TRUE(is_zero_two_net(sobol_points(n, pixel, dim, pixel == 0 ? 0 : n, n), k))
+                    << "k " << k << " pixel " << pixel << " dim " << dim;
+            }
+}
+
+TEST(ShaderSampling, SobolEpochsAccumulateIntoNets) {
+    // With the epoch columns (host/render/sobol_epochs.h) the first 2^(k + r) samples of an
+    // epoch of 2^k are a (0,k+r,2)-net, as a Sobol' sequence's are. Without them (zeros in
+    // SceneGlobals) the second epoch repeats the first one's y, and no union is a net.
+    for (uint32_t k : {0u, 3u, 4u, 7u})
+        for (uint32_t r : {1u, 2u, 3u})
+            for (uint32_t dim : {0u, 5u})
+                EXPECT_TRUE(is_zero_two_net(sobol_points(1u << k, 9, dim, 0, 1u << (k + r)), k + r))
+                    << "epoch 2^" << k << ", " << (1u << r) << " epochs, dim " << dim;
+}
+
+TEST(ShaderSampling, SobolEpochsAreCorrelatedLikeKenslers) {
+    // Within an epoch of 2^k = 2^a x 2^b (a = k / 2) every cell of a row of the 2^a x 2^b grid
+    // takes the same sub-column, and every cell of a column the same sub-row, as in correlated
+    // multi-jittered sampling (Kensler 2013): the sub-column is a function of the row, the
+    // sub-row of the column. An Owen-scrambled Sobol' net draws each cell's apart (the
+    // sampler before; the chance that all rows agree by luck is nil).
+    for (uint32_t k : {4u, 7u, 8u})
+        for (uint32_t pixel : {2u, 31u}) {
+            const uint32_t a = k / 2, b = k - a, n = 1u << k;
+            auto v = sobol_points(n, pixel, 1, 0, n);
+            std::vector<int> sub_column_of_row(1u << b, -1), sub_row_of_column(1u << a, -1);
+            int disagree = 0;
+            for (auto& p : v) {
+                uint32_t column = uint32_t(p.x * float(1u << a));
+                uint32_t row = uint32_t(p.y * float(1u << b));
+                int sub_column = int(uint32_t(p.x * float(n)) % (1u << b));
+                int sub_row = int(uint32_t(p.y * float(n)) % (1u << a));
+                int& c = sub_column_of_row[row];
+                int& r = sub_row_of_column[column];
+                disagree += (c >= 0 && c != sub_column) + (r >= 0 && r != sub_row);
+                c = sub_column;
+                r = sub_row;
+            }
+            EXPECT_EQ(disagree, 0) << "k " << k << " pixel " << pixel;
+        }
+}
+
+// The area of [0,1]^2 where n . (p - (0.5, 0.5)) > offset: the square clipped by one plane
+// (Sutherland-Hodgman), then the shoelace formula.
+double area_beyond_edge(glm::dvec2 n, double offset) {
+    const glm::dvec2 square[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    std::vector<glm::dvec2> poly;
+    auto f = [&](glm::dvec2 p) { return glm::dot(n, p - 0.5) - offset; };
+    for (int k = 0; k < 4; ++k) {
+        glm::dvec2 p = square[k], q = square[(k + 1) % 4];
+        if (f(p) > 0) poly.push_back(p);
+        if ((f(p) > 0) != (f(q) > 0)) poly.push_back(p + (q - p) * (f(p) / (f(p) - f(q))));
+    }
+    double area = 0;
+    for (size_t k = 0; k < poly.size(); ++k) {
+        glm::dvec2 p = poly[k], q = poly[(k + 1) % poly.size()];
+        area += p.x * q.y - q.x * p.y;
+    }
+    return std::abs(area) / 2;
+}
+
+TEST(ShaderSampling, SobolIntegratesAnEdgeBetterThanJittered) {
+    // An edge within one 2D pair, a silhouette in the pixel or a shadow's edge across a light,
+    // is where CMJ beat Owen-scrambled Sobol' nets (by 12-16 % of squared error at 256 points,
+    // tools/edge_samplers.py). drt's sobol keeps CMJ's correlation within a net; that tool
+    // measures 0.88 of CMJ's squared error at 256 points. Here 4000 pixels, each a random
+    // edge (angle and offset), estimate the area beyond it from 256 samples: the mean squared
+    // error's relative standard error is about 2.5 % for each sampler, so "below jittered's"
+    // holds with a margin of some 4 standard errors, and fails for the sampler before (1.12).
+    const uint32_t n = 256, pixels = 4000;
+    std::vector<gpu::SampleCase> cases;
+    for (uint32_t pixel = 0; pixel < pixels; ++pixel)
+        for (uint32_t s = 0; s < n; ++s) cases.push_back({pixel, s, 0, 0});
+    std::vector<glm::dvec2> normal(pixels);
+    std::vector<double> offset(pixels), exact(pixels);
+    uint64_t h = 0x9e3779b97f4a7c15ull;
+    auto uniform = [&] {
+        h ^= h << 13, h ^= h >> 7, h ^= h << 17;
+        return double(h >> 11) / double(1ull << 53);
+    };
+    for (uint32_t i = 0; i < pixels; ++i) {
+        double theta = 2 * M_PI * uniform();
+        normal[i] = {std::cos(theta), std::sin(theta)};
+        offset[i] = uniform() - 0.5;
+        exact[i] = area_beyond_edge(normal[i], offset[i]);
+    }
+    auto mse = [&](uint32_t sampler) {
+        auto v = sample(sampler, n, cases, 5);
+        double sum = 0;
+        for (uint32_t i = 0; i < pixels; ++i) {
+            int beyond = 0;
+            for (uint32_t s = 0; s < n; ++s)
+                beyond += glm::dot(normal[i], glm::dvec2(v[i * n + s]) - 0.5) > offset[i];
+            double e = double(beyond) / n - exact[i];
+            sum += e * e;
+        }
+        return sum / pixels;
+    };
+    const double sobol = mse(gpu::SAMPLER_SOBOL), jittered = mse(gpu::SAMPLER_JITTERED);
+    EXPECT_LT(sobol, jittered) << "sobol " << sobol << " jittered " << jittered;
+    std::printf("squared error of an edge's area at 256 samples: sobol %.4g, jittered %.4g (%.3f)\n",
+                sobol, jittered, sobol / jittered);
 }
 
 TEST(ShaderSampling, SobolTiesNoSamplesAcrossDimensionPairs) {
