@@ -11,9 +11,12 @@
 //              Sampling", 2013), so frames that add a few samples at a time still visit each
 //              cell once per STRATA samples, and the light / lens / time cells are shuffled
 //              relative to the pixel cells (the course notes' warning about correlation).
-//  - sobol:    Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley, "Practical
-//              Hash-based Owen Scrambling", JCGT 2020), its index permuted per pixel and pair
-//              within each epoch of STRATA samples (as pbrt-v4's PaddedSobolSampler does).
+//  - sobol:    a scrambled (0,2)-sequence per dimension pair, its index permuted per pixel and
+//              pair within each epoch of STRATA samples (as pbrt-v4's PaddedSobolSampler
+//              does). A power-of-two epoch is a (0,m,2)-net in Kensler's correlated layout,
+//              built of two Sobol' nets of half the digits, and epochs add up to larger nets;
+//              the digits take hashed Owen scrambles (Burley, "Practical Hash-based Owen
+//              Scrambling", JCGT 2020) by blocks. Other epochs take Sobol's own sequence.
 // Warps and geometric samplers (disk, ball, hemisphere, triangle, cone) follow at the end.
 #ifndef DRT_SAMPLING_GLSL
 #define DRT_SAMPLING_GLSL
@@ -36,16 +39,22 @@ const float ONE_MINUS_EPSILON = 0.99999994;
 // power-of-two epoch. Against the same divisions read from the globals: 0.65x the time of
 // tools/race's furnace with jittered, the same samples (README "Speed").
 const uint STRATA = STRATA_X * STRATA_Y;
+// sobol's epoch is a correlated net (sobol_2d) when it is a power of two.
+const bool SOBOL_CORRELATED = (STRATA & (STRATA - 1u)) == 0u
+                              && STRATA <= (1u << SOBOL_EPOCH_LOG2_MAX);
 
 struct Sampler {
-    uint pixel; // linear pixel index
-    uint index; // sample index s within the pixel
-    uint dim;   // next dimension (each 1D or 2D request consumes one)
+    uint pixel;   // linear pixel index
+    uint index;   // sample index s within the pixel
+    uint dim;     // next dimension (each 1D or 2D request consumes one)
     uint seed;
+    uint epoch_y; // sobol: y's digits from the epoch number (sobol_epoch_digits), else 0
 };
 
+uint sobol_epoch_digits(uint index);
+
 Sampler make_sampler(uint pixel, uint index, uint seed) {
-    return Sampler(pixel, index, 0u, seed);
+    return Sampler(pixel, index, 0u, seed, SAMPLER == SAMPLER_SOBOL ? sobol_epoch_digits(index) : 0u);
 }
 
 // One round of Kensler's hash (2013, listing 3) on the bits of mask w: a bijection of [0, w].
@@ -192,44 +201,76 @@ uint laine_karras_permutation(uint x, uint seed) {
 // (tools/edge_samplers.py). The epoch number's bits add y's columns that make every 2^k
 // samples for k >= m a (0,k,2)-net, so epochs accumulate as Sobol's do (tools/sobol_epochs.py
 // finds them; the host passes the render's in SceneGlobals, read from the uniform buffer by
-// every lane alike, and only past the first epoch). Each block of digits has its own nested scramble (Burley's hash,
-// independent per pixel and pair): the cell digits, the sub-cell digits apart from the cell's
-// (so the correlation survives), and the rest on every digit above; each keeps the nets, and
-// each point is uniform.
-uint sobol_block_scramble(uint digits, uint top, uint m, uvec3 seeds) {
-    uint top_mask = (1u << top) - 1u;
-    uint epoch_mask = (1u << m) - 1u;
-    return (laine_karras_permutation(digits, seeds.x) & top_mask)
-         | ((laine_karras_permutation(digits >> top, seeds.y) << top) & (epoch_mask & ~top_mask))
-         | (laine_karras_permutation(digits, seeds.z) & ~epoch_mask);
+// every lane alike, and only past the first epoch). The digits take two nested scrambles
+// (Burley's hash, independent per pixel and pair): the sub-cell digits one of their own, apart
+// from the cell's, so the correlation survives; the cell digits and those below the epoch's
+// (the jitter within a sub-cell, and the later epochs' digits) one on every digit above. Both
+// keep the nets, and each point is uniform.
+uint sobol_block_scramble(uint digits, uint top, uint m, uvec2 seeds) {
+    uint sub_mask = ((1u << m) - 1u) & ~((1u << top) - 1u);
+    return (laine_karras_permutation(digits, seeds.x) & ~sub_mask)
+         | ((laine_karras_permutation(digits >> top, seeds.y) << top) & sub_mask);
+}
+
+// The sample's index within the epoch (permuted), its epoch, and the dimension pair's four
+// scramble seeds (x's cell-and-rest and sub-cell ones, then y's).
+// y's digits from the bits of the sample's epoch number: the xor of their generator columns.
+// Computed once a sample, in make_sampler: in sobol_2d, inlined at every dimension's call, the
+// loop (which a render of one epoch never enters) made tools/race's furnace 1.24x slower.
+uint sobol_epoch_digits(uint index) {
+    uint digits = 0u;
+    if (SOBOL_CORRELATED)
+        for (uint k = 0u, e = index / STRATA; e != 0u; ++k, e >>= 1u)
+            if ((e & 1u) != 0u) digits ^= globals_ubo.sobol_epoch_columns[k >> 2u][k & 3u];
+    return digits;
+}
+
+struct SobolIndex {
+    uint within;
+    uint epoch;
+    uvec4 seeds;
+};
+
+SobolIndex sobol_index(Sampler s) {
+    uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
+    return SobolIndex(permute(s.index % STRATA, STRATA, key), s.index / STRATA,
+                      pcg4d(uvec4(key, 1u, 0u, 0u)));
+}
+
+// x alone (next_1d): the same number as sobol_2d's x, without y's work.
+float sobol_1d(Sampler s) {
+    SobolIndex i = sobol_index(s);
+    uint digits;
+    if (SOBOL_CORRELATED) {
+        uint m = uint(findMSB(STRATA));
+        digits = sobol_block_scramble(i.within | (i.epoch << m), m / 2u, m, i.seeds.xy);
+    } else {
+        digits = laine_karras_permutation(i.epoch * STRATA + i.within, i.seeds.x);
+    }
+    return uint_to_unit(bitfieldReverse(digits));
 }
 
 vec2 sobol_2d(Sampler s) {
-    uint key = hash4(s.pixel, s.dim, s.seed, 0x68bc21ebu);
-    uint epoch = s.index / STRATA;
-    uint within = permute(s.index % STRATA, STRATA, key);
+    SobolIndex i = sobol_index(s);
     uvec2 digits;
-    if ((STRATA & (STRATA - 1u)) == 0u && STRATA <= (1u << SOBOL_EPOCH_LOG2_MAX)) {
+    if (SOBOL_CORRELATED) {
         uint m = uint(findMSB(STRATA));
         uint a = m / 2u;
         uint b = m - a;
-        uint lo = within & ((1u << a) - 1u);
-        uint hi = within >> a;
+        uint lo = i.within & ((1u << a) - 1u);
+        uint hi = i.within >> a;
         // The points' digits in the index's order, most significant first (bit 0).
-        digits = uvec2(within | (epoch << m), sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << b));
-        for (uint k = 0u; epoch != 0u; ++k, epoch >>= 1u)
-            if ((epoch & 1u) != 0u) digits.y ^= globals_ubo.sobol_epoch_columns[k >> 2u][k & 3u];
-        uvec4 sx = pcg4d(uvec4(key, 1u, 0u, 0u));
-        uvec4 sy = pcg4d(uvec4(key, 2u, 0u, 0u));
-        digits.x = sobol_block_scramble(digits.x, a, m, sx.xyz);
-        digits.y = sobol_block_scramble(digits.y, b, m, sy.xyz);
+        digits = uvec2(i.within | (i.epoch << m),
+                       sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << b));
+        digits.y ^= s.epoch_y;
+        digits.x = sobol_block_scramble(digits.x, a, m, i.seeds.xy);
+        digits.y = sobol_block_scramble(digits.y, b, m, i.seeds.zw);
     } else {
         // Any other epoch: Sobol's own sequence, Owen-scrambled as a whole (Burley 2020).
         // Dimension 0 is the van der Corput sequence, whose digits are the index's own.
-        uint shuffled = epoch * STRATA + within;
-        digits = uvec2(shuffled, sobol_dim1_digits(shuffled));
-        digits.x = laine_karras_permutation(digits.x, hash4(key, 1u, 0u, 0u));
-        digits.y = laine_karras_permutation(digits.y, hash4(key, 2u, 0u, 0u));
+        uint shuffled = i.epoch * STRATA + i.within;
+        digits = uvec2(laine_karras_permutation(shuffled, i.seeds.x),
+                       laine_karras_permutation(sobol_dim1_digits(shuffled), i.seeds.z));
     }
     return uint_to_unit(bitfieldReverse(digits));
 }
@@ -265,7 +306,7 @@ float next_1d(inout Sampler s) {
     if (SAMPLER == SAMPLER_RANDOM) {
         u = random_2d(s).x;
     } else if (SAMPLER == SAMPLER_SOBOL) {
-        u = sobol_2d(s).x;
+        u = sobol_1d(s);
     } else {
         u = jittered_1d(s);
     }

@@ -84,14 +84,11 @@ def owen_random(digits, seed):
 
 
 def block_scramble(digits, top, m, seeds):
-    """sampling.glsl's sobol_block_scramble: the cell digits, the sub-cell digits on their own
-    and the rest, each under its own nested scramble."""
-    top_mask = np.uint64((1 << top) - 1)
-    epoch_mask = np.uint64((1 << m) - 1)
-    return ((laine_karras(digits, seeds[0]) & top_mask)
-            | ((laine_karras(digits >> np.uint64(top), seeds[1]) << np.uint64(top))
-               & (epoch_mask & ~top_mask) & M32)
-            | (laine_karras(digits, seeds[2]) & ~epoch_mask & M32))
+    """sampling.glsl's sobol_block_scramble: the sub-cell digits under a nested scramble of their
+    own, the cell digits and the rest under one on every digit above."""
+    sub_mask = np.uint64(((1 << m) - 1) & ~((1 << top) - 1))
+    return ((laine_karras(digits, seeds[0]) & ~sub_mask & M32)
+            | ((laine_karras(digits >> np.uint64(top), seeds[1]) << np.uint64(top)) & sub_mask))
 
 
 def drt_sobol(n, trials, rng):
@@ -103,7 +100,7 @@ def drt_sobol(n, trials, rng):
     digits = (i, sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << np.uint64(b)))
     pts = []
     for d, top in zip(digits, (a, b)):
-        seeds = [rng.integers(0, 2 ** 32, (trials, 1), dtype=np.uint64) for _ in range(3)]
+        seeds = [rng.integers(0, 2 ** 32, (trials, 1), dtype=np.uint64) for _ in range(2)]
         d = block_scramble(d, top, m, seeds)
         pts.append((reverse_bits(d) >> np.uint64(8)).astype(np.float64) / 2 ** 24
                    + rng.random(d.shape) / 2 ** 24)
