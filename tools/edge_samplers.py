@@ -28,8 +28,11 @@ when". Each trial draws a fresh randomisation of every pattern and one random li
 area comes from clipping the square by the line.
 
     tools/edge_samplers.py [--points 16,64,128,256,512,1024] [--trials 40000] [--seed 1]
+                           [--epochs 8]
 """
 import argparse
+import os
+import re
 
 import numpy as np
 
@@ -91,15 +94,28 @@ def block_scramble(digits, top, m, seeds):
             | ((laine_karras(digits >> np.uint64(top), seeds[1]) << np.uint64(top)) & sub_mask))
 
 
-def drt_sobol(n, trials, rng):
+def epoch_columns(m):
+    """y's generator columns for the epoch number's bits, from host/render/sobol_epochs.h."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, "..", "host", "render", "sobol_epochs.h")) as f:
+        rows = re.findall(r"\{([^{}]*)\}", f.read().split("= {", 1)[1])
+    return [int(c.strip().rstrip("u"), 16) for c in rows[m].split(",")
+            if c.strip().startswith("0x")]
+
+
+def drt_sobol(n, trials, rng, epochs=1):
+    """The first `epochs` epochs of n samples each."""
     m = n.bit_length() - 1
     assert n == 1 << m, "drt's sobol epoch is a power of two"
     a, b = m // 2, m - m // 2
-    i = np.arange(n, dtype=np.uint64)[None, :].repeat(trials, 0)
-    lo, hi = i & np.uint64((1 << a) - 1), i >> np.uint64(a)
-    digits = (i, sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << np.uint64(b)))
+    i = np.arange(n * epochs, dtype=np.uint64)[None, :].repeat(trials, 0)
+    within, e = i & np.uint64(n - 1), i >> np.uint64(m)
+    lo, hi = within & np.uint64((1 << a) - 1), within >> np.uint64(a)
+    y = sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << np.uint64(b))
+    for k, column in enumerate(epoch_columns(m)[:max(epochs - 1, 0).bit_length()]):
+        y ^= np.where((e >> np.uint64(k)) & np.uint64(1), np.uint64(column), np.uint64(0))
     pts = []
-    for d, top in zip(digits, (a, b)):
+    for d, top in zip((i, y), (a, b)):
         seeds = [rng.integers(0, 2 ** 32, (trials, 1), dtype=np.uint64) for _ in range(2)]
         d = block_scramble(d, top, m, seeds)
         pts.append((reverse_bits(d) >> np.uint64(8)).astype(np.float64) / 2 ** 24
@@ -189,6 +205,9 @@ def main():
     ap.add_argument("--points", default="16,64,128,256,512,1024")
     ap.add_argument("--trials", type=int, default=40000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--epochs", type=int, default=1,
+                    help="also the first 2, 4, ... of this many epochs of each count: drt's "
+                         "sobol, Sobol's own sequence, CMJ's epochs drawn independently")
     a = ap.parse_args()
     rng = np.random.default_rng(a.seed)
     theta = rng.random(a.trials) * 2 * np.pi
@@ -215,6 +234,19 @@ def main():
         print(("%6d" + " %11.4g" * len(names) + "   %9.3f %7.3f %8.3f %6.3f %7.3f") % tuple(
             [n] + [e[k] for k in names] + [e[k] / e["cmj"] for k in ("sobol", "net", "owen", "mj",
                                                                      "xor")]))
+    if a.epochs > 1:
+        print("\nover epochs of each count: the first E epochs together")
+        print("%6s %6s %11s %11s %11s   sobol/cmj net/cmj sobol/net"
+              % ("points", "E", "cmj", "sobol", "net"))
+        for n in [int(x) for x in a.points.split(",")]:
+            E = 2
+            while E <= a.epochs:
+                c = error(np.concatenate([cmj(n, a.trials, rng) for _ in range(E)], 1))
+                so = error(drt_sobol(n, a.trials, rng, E))
+                ne = error(net(n * E, a.trials, laine_karras, rng))
+                print("%6d %6d %11.4g %11.4g %11.4g   %9.3f %7.3f %9.3f"
+                      % (n, E, c, so, ne, so / c, ne / c, so / ne))
+                E *= 2
 
 
 if __name__ == "__main__":
