@@ -195,9 +195,9 @@ uint laine_karras_permutation(uint x, uint seed) {
 // columns from lo and its sub-column from hi (van der Corput: x's digits are i's bits), and y's
 // 2^b rows from Sobol' dimension 1 of hi, its sub-row from that of lo. So every cell of a row
 // takes the same sub-column and every cell of a column the same sub-row, which on an edge
-// within the pair (a silhouette in the pixel, a shadow's edge across a light) is worth 12-19 %
+// within the pair (a silhouette in the pixel, a shadow's edge across a light) is worth 11-29 %
 // of squared error over the same net with its sub-cells drawn apart, as Owen's scramble of
-// Sobol's own net draws them, and 7-19 % over Kensler's jittered points at 16 to 1024 samples
+// Sobol's own net draws them, and 6-20 % over Kensler's jittered points at 16 to 1024 samples
 // (tools/edge_samplers.py). The epoch number's bits add y's columns that make every 2^k
 // samples for k >= m a (0,k,2)-net, so epochs accumulate as Sobol's do (tools/sobol_epochs.py
 // finds them; the host passes the render's in SceneGlobals, read from the uniform buffer by

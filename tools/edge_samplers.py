@@ -20,7 +20,7 @@ column takes the same sub-row and every cell of a row the same sub-column, so it
 almost on a jittered lattice; shuffled independently they lose that, and more than the net
 gives up. Owen's scramble draws the net's sub-cells apart in the same way (net, owen). drt's
 sobol keeps CMJ's correlation inside a net, and with the net's finer strata it is the best of
-them all (7-19 % below cmj at 16 to 1024 points, 100,000 trials).
+them all (6-20 % below cmj at 16 to 1024 points, 40,000 trials).
 
 An edge in one 2D pair is where a pixel's error comes from at a silhouette (the pixel pair) and
 at a shadow's edge (the light pair), so this is the comparison behind README "Which sampler

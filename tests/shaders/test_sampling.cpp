@@ -245,10 +245,10 @@ TEST(ShaderSampling, SobolIntegratesAnEdgeBetterThanJittered) {
     // An edge within one 2D pair, a silhouette in the pixel or a shadow's edge across a light,
     // is where CMJ beat Owen-scrambled Sobol' nets (by 12-16 % of squared error at 256 points,
     // tools/edge_samplers.py). drt's sobol keeps CMJ's correlation within a net; that tool
-    // measures 0.88 of CMJ's squared error at 256 points. Here 4000 pixels, each a random
+    // measures 0.87 of CMJ's squared error at 256 points. Here 4000 pixels, each a random
     // edge (angle and offset), estimate the area beyond it from 256 samples: the mean squared
-    // error's relative standard error is about 2.5 % for each sampler, so "below jittered's"
-    // holds with a margin of some 4 standard errors, and fails for the sampler before (1.12).
+    // error's relative standard error is about 2.3 % for each sampler, so "below jittered's"
+    // holds by some 4.5 standard errors of the ratio, and fails for the sampler before (1.09).
     const uint32_t n = 256, pixels = 4000;
     std::vector<gpu::SampleCase> cases;
     for (uint32_t pixel = 0; pixel < pixels; ++pixel)
