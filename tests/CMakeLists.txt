@@ -27,7 +27,7 @@ target_link_libraries(drt_tests PRIVATE drt_core GTest::gtest GTest::gtest_main)
 # select parts of the suite (ctest -L): "host" needs no Vulkan device (the loader, the BVH;
 # tests/host), "cli" runs build/drt as a user does (tests/images/test_cli.cpp), "device" is the
 # rest (shader, image, stability, viewer tests). tools/test --sanitize runs host and cli.
-set(DRT_HOST_TESTS "Gltf*:Bvh*:Specialize*:KernelCache*:ViewControls*")
+set(DRT_HOST_TESTS "Gltf*:Bvh*:Specialize*:KernelCache*:ViewControls*:SobolEpochs*")
 set(DRT_CLI_TESTS "Cli.*:*ValidSample.*:*InvalidSample.*")
 gtest_discover_tests(drt_tests
   TEST_FILTER ${DRT_HOST_TESTS}
