@@ -212,8 +212,6 @@ uint sobol_block_scramble(uint digits, uint top, uint m, uvec2 seeds) {
          | ((laine_karras_permutation(digits >> top, seeds.y) << top) & sub_mask);
 }
 
-// The sample's index within the epoch (permuted), its epoch, and the dimension pair's four
-// scramble seeds (x's cell-and-rest and sub-cell ones, then y's).
 // y's digits from the bits of the sample's epoch number: the xor of their generator columns.
 // Computed once a sample, in make_sampler: in sobol_2d, inlined at every dimension's call, the
 // loop (which a render of one epoch never enters) made tools/race's furnace 1.24x slower.
@@ -225,6 +223,8 @@ uint sobol_epoch_digits(uint index) {
     return digits;
 }
 
+// The sample's index within the epoch (permuted), its epoch, and the dimension pair's four
+// scramble seeds (x's cell-and-rest and sub-cell ones, then y's).
 struct SobolIndex {
     uint within;
     uint epoch;
@@ -237,42 +237,38 @@ SobolIndex sobol_index(Sampler s) {
                       pcg4d(uvec4(key, 1u, 0u, 0u)));
 }
 
-// x alone (next_1d): the same number as sobol_2d's x, without y's work.
-float sobol_1d(Sampler s) {
-    SobolIndex i = sobol_index(s);
-    uint digits;
+// x's scrambled digits: van der Corput's, whose digits are the index's own (the epoch's
+// above the epoch's m), for both layouts of sobol_2d.
+uint sobol_x_digits(SobolIndex i) {
     if (SOBOL_CORRELATED) {
         uint m = uint(findMSB(STRATA));
-        digits = sobol_block_scramble(i.within | (i.epoch << m), m / 2u, m, i.seeds.xy);
-    } else {
-        digits = laine_karras_permutation(i.epoch * STRATA + i.within, i.seeds.x);
+        return sobol_block_scramble(i.within | (i.epoch << m), m / 2u, m, i.seeds.xy);
     }
-    return uint_to_unit(bitfieldReverse(digits));
+    return laine_karras_permutation(i.epoch * STRATA + i.within, i.seeds.x);
+}
+
+// x alone (next_1d): the same number as sobol_2d's x, without y's work.
+float sobol_1d(Sampler s) {
+    return uint_to_unit(bitfieldReverse(sobol_x_digits(sobol_index(s))));
 }
 
 vec2 sobol_2d(Sampler s) {
     SobolIndex i = sobol_index(s);
-    uvec2 digits;
+    // The points' digits in the index's order, most significant first (bit 0).
+    uint y;
     if (SOBOL_CORRELATED) {
         uint m = uint(findMSB(STRATA));
         uint a = m / 2u;
         uint b = m - a;
         uint lo = i.within & ((1u << a) - 1u);
         uint hi = i.within >> a;
-        // The points' digits in the index's order, most significant first (bit 0).
-        digits = uvec2(i.within | (i.epoch << m),
-                       sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << b));
-        digits.y ^= s.epoch_y;
-        digits.x = sobol_block_scramble(digits.x, a, m, i.seeds.xy);
-        digits.y = sobol_block_scramble(digits.y, b, m, i.seeds.zw);
+        y = (sobol_dim1_digits(hi) | (sobol_dim1_digits(lo) << b)) ^ s.epoch_y;
+        y = sobol_block_scramble(y, b, m, i.seeds.zw);
     } else {
         // Any other epoch: Sobol's own sequence, Owen-scrambled as a whole (Burley 2020).
-        // Dimension 0 is the van der Corput sequence, whose digits are the index's own.
-        uint shuffled = i.epoch * STRATA + i.within;
-        digits = uvec2(laine_karras_permutation(shuffled, i.seeds.x),
-                       laine_karras_permutation(sobol_dim1_digits(shuffled), i.seeds.z));
+        y = laine_karras_permutation(sobol_dim1_digits(i.epoch * STRATA + i.within), i.seeds.z);
     }
-    return uint_to_unit(bitfieldReverse(digits));
+    return uint_to_unit(bitfieldReverse(uvec2(sobol_x_digits(i), y)));
 }
 
 // The next 2D sample of a dimension that is stratified with the pixel sampler.
